@@ -460,6 +460,8 @@ def classify(case: Case, status: int | None, stdout: str, stderr: str, timed_out
     if status == 0:
         if NONFINITE_OUTPUT.search(stdout):
             return "nan-out"
+        if case.expect == "error" and WARNED.search(stderr):
+            return "warned"  # ran on, and said in one line what it assumed
         return "accepted-bad" if case.expect == "error" else "ok"
     if status == 2:
         lines = [line for line in stderr.splitlines() if line.strip()]
@@ -643,7 +645,9 @@ def _kill_group(pid: int) -> None:
 
 
 # --------------------------------------------------------------------------- reports
-GOOD_KINDS = ("ok", "clean-error", "coupled-limit")
+WARNED = re.compile(r"^vdlab [\w ]+: warning: .*(leaves out|taken from)", re.MULTILINE)
+"""A run that went on with a file's missing keys filled in, saying which in one line."""
+GOOD_KINDS = ("ok", "clean-error", "coupled-limit", "warned")
 """Outcomes that keep the bad-input rule (a coupled limit is listed for review)."""
 
 

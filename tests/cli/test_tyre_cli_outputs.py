@@ -148,7 +148,11 @@ def test_help_gives_unit_range_and_default_of_every_option():
         ("--tyre-file", b"\x00\xff\xfe binary", "is not UTF-8 text"),
         ("--tyre-file", "x = [", "is not valid TOML"),
         ("--tyre-file", 'kind = "rig"\n', "a tyre file needs kind"),
-        ("--rig-file", 'kind = "rig"\ngauge_height = 0\n', "gauge_height = 0 m is not allowed"),
+        (
+            "--rig-file",
+            'kind = "rig"\nbase = "paper-rig"\ngauge_height = 0\n',
+            "gauge_height = 0 m is not allowed",
+        ),
         ("--calibration", "{not json", "is not valid JSON"),
         ("--calibration", '{"format": "other"}', "is not a vdlab tyre calibration"),
     ],
@@ -172,6 +176,18 @@ def test_every_file_option_names_itself_and_the_file(capsys, tmp_path, option, c
     status, _, err = run_cli(capsys, *argv)
     assert status == 2 and err.count("\n") == 1
     assert f"{option} = '{path}'" in err and fragment in err
+
+
+def test_a_file_that_leaves_keys_out_says_so_in_one_line(capsys, tmp_path):
+    path = tmp_path / "t.toml"
+    path.write_text('kind = "tyre"\nfriction_coefficient = 0.7\n')
+    status, out, err = run_cli(capsys, "run", "--tyre-file", str(path), "--quiet")
+    # the run goes on with the preset's values; the warning is one line, no source line
+    assert status == 0 and err.count("\n") == 1
+    assert err.startswith("vdlab tyre: warning: ") and "leaves out 7 value(s)" in err
+    path.write_text('kind = "tyre"\nbase = "passenger-tyre"\nfriction_coefficient = 0.7\n')
+    status, out, err = run_cli(capsys, "run", "--tyre-file", str(path), "--quiet")
+    assert status == 0 and err == ""
 
 
 def test_a_huge_data_file_is_refused_before_it_is_read(capsys, tmp_path):

@@ -10,8 +10,10 @@ Bad input is reported as one line on stderr with exit status 2 and no traceback;
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import sys
+import warnings
 
 from vdlab import __version__
 from vdlab.cli import _common
@@ -95,6 +97,19 @@ def _flags_of(parser, arguments) -> dict:
     return flags
 
 
+@contextlib.contextmanager
+def _one_line_warnings(prefix: str):
+    """Warnings (a file that left out keys, a value near a limit) as one line each on
+    stderr, ``PREFIX: warning: message``, instead of Python's file-and-source-line form."""
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"{prefix}: warning: {message}", file=sys.stderr)
+
+    with warnings.catch_warnings():
+        warnings.showwarning = show
+        yield
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     _common.JSON_ERRORS = "--json" in argv
@@ -109,7 +124,8 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(arguments, "quiet", False):
         announce_first_compile()
     try:
-        return int(handler(arguments) or 0)
+        with _one_line_warnings(f"vdlab {arguments.command}"):
+            return int(handler(arguments) or 0)
     except VdlabInputError as error:
         flags = _flags_of(parser, arguments)
         _common.print_error(f"vdlab {arguments.command}", _common.cli_error(error, flags))

@@ -53,6 +53,7 @@ from vdlab.tyre_table.post_section import PostSection
 from vdlab.tyre_table.presets import (
     DEFAULT_RIG,
     DEFAULT_TYRE,
+    TableFileWarning,
     list_presets,
     load_preset,
     load_rig_preset,
@@ -127,6 +128,7 @@ __all__ = [
     "read_loads",
     "read_calibration_cases",
     "read_readings",
+    "TableFileWarning",
     "read_rig_file",
     "read_tyre_curve",
     "read_tyre_file",

@@ -9,6 +9,12 @@ missing ``kind``, wrong types and values outside the ranges of
 :mod:`vdlab.tyre_table.ranges` raise :class:`~vdlab.errors.InputFileError` naming the file
 and the key. Preset names are words joined by hyphens (``passenger-tyre``); an underscore
 is read as a hyphen.
+
+A file may state only what differs from a preset: ``base = "passenger-tyre"`` (a preset of
+the same kind) supplies the other keys. Without ``base``, keys the file leaves out come
+from the default preset (``passenger-tyre``, ``paper-rig``) with a
+:class:`TableFileWarning` that lists them, so a forgotten key never passes unnoticed.
+``carcass_lateral_stiffness = "rigid"`` states a rigid carcass.
 """
 
 from __future__ import annotations
@@ -32,6 +38,14 @@ DEGREE_KEYS = ("slip_pin_spacing", "camber_pin_spacing", "slip_pin_range", "camb
 SECTION_KEYS = ("shape", "width", "depth", "wall_thickness")
 MAX_FILE_BYTES = 1 << 20
 """Largest tyre or rig file read [bytes] (a parameter file has a few hundred bytes)."""
+RIGID_CARCASS = "rigid"
+_OPTIONAL_TYRE_KEYS = ("name", "pressure_exponent", "pressure_profile")
+"""Keys a tyre file may leave out without a warning: a label, and the shape parameters
+that only ``"power"`` and ``"custom"`` distributions read (checked by the distribution)."""
+
+
+class TableFileWarning(UserWarning):
+    """A tyre or rig file without ``base`` left out keys that the default preset supplied."""
 
 
 def _folder():
@@ -105,12 +119,20 @@ def tyre_from_dict(data: dict, source: str = "tyre_file") -> TyreParameters:
     fields = _fields(TyreParameters)
     values = {}
     for key, value in data.items():
-        if key in ("description", "kind"):
+        if key in ("description", "kind", "base"):
             continue
         if key not in fields:
             raise InputFileError(f"{source}: unknown key {key!r}", source_parameter(source))
         if key in ("name", "pressure_distribution"):
             values[key] = _check_type(key, value, str, source)
+        elif key == "carcass_lateral_stiffness" and isinstance(value, str):
+            if value != RIGID_CARCASS:
+                raise InputFileError(
+                    f"{source}: key {key!r} = {value!r}; give a stiffness [N/m] or "
+                    f"{RIGID_CARCASS!r}",
+                    source_parameter(source),
+                )
+            values[key] = None
         elif key == "pressure_profile":
             if not isinstance(value, list):
                 raise InputFileError(
@@ -119,7 +141,8 @@ def tyre_from_dict(data: dict, source: str = "tyre_file") -> TyreParameters:
             values[key] = tuple(_check_type(key, item, float, source) for item in value)
         else:
             values[key] = _check_type(key, value, float, source)
-    return _build(TyreParameters, values, source)
+    base = _base(data, "tyre", source, DEFAULT_TYRE, values, _OPTIONAL_TYRE_KEYS)
+    return _build(TyreParameters, {**_field_values(base), "name": "", **values}, source)
 
 
 def rig_from_dict(data: dict, source: str = "rig_file") -> TableRigParameters:
@@ -128,14 +151,14 @@ def rig_from_dict(data: dict, source: str = "rig_file") -> TableRigParameters:
     fields = _fields(TableRigParameters)
     values = {}
     for key, value in data.items():
-        if key in ("description", "kind"):
+        if key in ("description", "kind", "base"):
             continue
         if key == "section":
             if not isinstance(value, dict):
                 raise InputFileError(
                     f"{source}: [section] must be a table", source_parameter(source)
                 )
-            values["section"] = _section_from_dict(value, source)
+            values["section"] = value  # built below, on the base's section
             continue
         name = key[: -len("_deg")] if key.endswith("_deg") and key[:-4] in DEGREE_KEYS else key
         if name not in fields or name == "section":
@@ -145,11 +168,52 @@ def rig_from_dict(data: dict, source: str = "rig_file") -> TableRigParameters:
             continue
         number = _check_type(key, value, float, source)
         values[name] = math.radians(number) if name != key else number
-    return _build(TableRigParameters, values, source)
+    section = values.get("section", {})
+    needed = SECTION_KEYS[:3] if section.get("shape") == "solid" else SECTION_KEYS
+    missing_section = (
+        [f"[section] {key}" for key in needed if key not in section] if section else ["[section]"]
+    )
+    base = _base(data, "rig", source, DEFAULT_RIG, values, ("name", "section"), missing_section)
+    if section:
+        values["section"] = _section_from_dict(section, source, base.section)
+    return _build(TableRigParameters, {**_field_values(base), "name": "", **values}, source)
 
 
-def _section_from_dict(data: dict, source: str) -> PostSection:
-    values = {}
+def _field_values(parameters) -> dict:
+    return {f.name: getattr(parameters, f.name) for f in dataclasses.fields(parameters)}
+
+
+def _base(data, kind, source, default, values, optional=(), extra_missing=()):
+    """The preset a file's missing keys come from: its ``base`` (silently), else ``default``
+    with a :class:`TableFileWarning` listing each key it supplied."""
+    base_name = data.get("base")
+    if base_name is not None:
+        if not isinstance(base_name, str) or preset_name(base_name) not in list_presets(kind):
+            raise InputFileError(
+                f"{source}: key 'base' = {base_name!r} is not a {kind} preset; "
+                f"choose one of: {', '.join(list_presets(kind))}",
+                source_parameter(source),
+            )
+        return load_preset(base_name, kind)
+    missing = [
+        f.name
+        for f in dataclasses.fields(TyreParameters if kind == "tyre" else TableRigParameters)
+        if f.name not in values and f.name not in optional
+    ] + list(extra_missing)
+    if missing:
+        shown = ", ".join(missing[:6]) + (" ..." if len(missing) > 6 else "")
+        warnings.warn(
+            f"{source} leaves out {len(missing)} value(s), taken from the {default} preset: "
+            f'{shown}; add base = "{default}" to the file to say so',
+            TableFileWarning,
+            stacklevel=3,
+        )
+        return load_preset(default, kind)
+    return TyreParameters() if kind == "tyre" else TableRigParameters()
+
+
+def _section_from_dict(data: dict, source: str, base: PostSection) -> PostSection:
+    values = {f.name: getattr(base, f.name) for f in dataclasses.fields(PostSection)}
     for key, value in data.items():
         if key not in SECTION_KEYS:
             raise InputFileError(

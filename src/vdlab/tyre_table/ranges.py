@@ -84,7 +84,7 @@ TYRE_RANGES = (
         1e9,
         "N/m",
         reason="relaxation lengths C/k_c from about 70 m down to 0.1 mm for a car tyre "
-        "(measured ones are 0.3-1 m); omit it for a rigid carcass",
+        "(measured ones are 0.3-1 m); a file writes 'rigid' (the API None) for a rigid carcass",
     ),
     ParameterRange(
         "rolling_resistance_coefficient",
