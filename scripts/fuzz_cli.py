@@ -94,6 +94,17 @@ FIXTURE_OF_DEST = {
 }
 """The valid input file each file option is fuzzed from (built by :func:`make_fixtures`)."""
 
+TIR_TYRE_COMMANDS = ("cornering", "handling", "abs")
+"""Commands whose ``--tyre-file`` is a Magic Formula ``.tir``, not a tyre-lab TOML."""
+
+
+def fixture_of(command: str, dest: str) -> str | None:
+    """The valid input file of option ``dest`` of ``command``."""
+    if dest == "tyre_file" and command.split()[0] in TIR_TYRE_COMMANDS:
+        return "tyre.tir"
+    return FIXTURE_OF_DEST.get(dest)
+
+
 BASE_ARGS = {
     "tyre reconstruct": ["readings.csv"],
     "tyre calibrate": ["cases.csv"],
@@ -331,7 +342,7 @@ def option_cases(command: str, action, per_option: int | None, timeout: float) -
 
     def add(value, expect, shown=None, must_name=None):
         if positional:
-            rest = [word for word in base if word != FIXTURE_OF_DEST.get(action.dest)]
+            rest = [word for word in base if word != fixture_of(command, action.dest)]
             argv = [*words, *rest, *extra, value]
         else:
             argv = [*words, *base, *extra, f"{flag}={value}"]
@@ -339,7 +350,7 @@ def option_cases(command: str, action, per_option: int | None, timeout: float) -
         cases.append(Case(command, flag, shown, argv, expect, must_name or names, timeout))
 
     if kind in ("input-file", "output-file") or (command, flag) in ALSO_FILE:
-        fixture = FIXTURE_OF_DEST.get(action.dest) or ALSO_FILE.get((command, flag))
+        fixture = fixture_of(command, action.dest) or ALSO_FILE.get((command, flag))
         file_kind = "output-file" if kind == "output-file" else "input-file"
         for description, path, expect in file_cases(file_kind, fixture):
             if path == "" and action.nargs == "?":

@@ -54,8 +54,8 @@ def _write_inputs() -> dict:
         + GAUGES
         + "\n"
         + "".join(f"0,0,{100 * k},0,0.35,0.6," + ",".join(["1e-6"] * 12) + "\n" for k in range(8)),
-        "tyre.toml": 'kind = "tyre"\nfriction_coefficient = 0.8\n',
-        "rig.toml": 'kind = "rig"\ngauge_height = 0.5\n',
+        "tyre.toml": 'kind = "tyre"\nbase = "passenger-tyre"\nfriction_coefficient = 0.8\n',
+        "rig.toml": 'kind = "rig"\nbase = "paper-rig"\ngauge_height = 0.5\n',
         "badtoml.toml": "x = [\n",
         "json.json": '{"format": "vdlab-tyre-calibration-1"}',
         "badjson.json": "{",

@@ -221,7 +221,9 @@ def test_any_text_as_a_data_or_tyre_file_is_read_or_refused_in_one_line(text, he
         except VdlabInputError as error:
             one_line(error)
     try:
-        tyre_from_dict(parse_toml('kind = "tyre"\n' + text), "tyre_file = 'x.toml'")
+        tyre_from_dict(
+            parse_toml('kind = "tyre"\nbase = "passenger-tyre"\n' + text), "tyre_file = 'x.toml'"
+        )
     except VdlabInputError as error:
         one_line(error)
 
