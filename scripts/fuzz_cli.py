@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import importlib.util
 import json
 import os
 import re
@@ -94,6 +95,9 @@ FIXTURE_OF_DEST = {
 }
 """The valid input file each file option is fuzzed from (built by :func:`make_fixtures`)."""
 
+WARM_KERNELS = Path(__file__).resolve().parents[1] / "tests" / "warm_kernels.py"
+"""The suite's kernel warm-up (every compiled specialisation the labs use)."""
+
 TIR_TYRE_COMMANDS = ("cornering", "handling", "abs")
 """Commands whose ``--tyre-file`` is a Magic Formula ``.tir``, not a tyre-lab TOML."""
 
@@ -111,6 +115,7 @@ BASE_ARGS = {
     "tyre fit": ["fit.csv"],
     "tyre curves": ["tyre.tir"],
     "tyre info": ["tyre.tir"],
+    "abs envelope": ["--x", "vertical-load=2000:4000:2000"],
     "gui": ["--no-browser", "--port", "0"],
 }
 """Arguments a sub-command needs to run at all (its positional files)."""
@@ -565,10 +570,25 @@ def _warm_up(folder: Path) -> None:
         os.chdir(folder)
         os.dup2(null, 1)
         os.dup2(null, 2)
-        for argv in (["cornering"], ["handling", "step"], ["tyre", "run"], ["presets"]):
+        # every kernel specialisation the suite warms, then each command's default run:
+        # a case that compiled cold would be killed by its timeout before it could cache
+        warm = importlib.util.spec_from_file_location("warm_kernels", WARM_KERNELS)
+        module = importlib.util.module_from_spec(warm)
+        warm.loader.exec_module(module)
+        for step in (module.cornering_and_handling, module.other_labs):
+            try:
+                step()
+            except BaseException:  # a failing warm-up only makes the cases slower
+                pass
+        for argv in (
+            ["cornering"], ["cornering", "--tyre-file", "tyre.tir"], ["handling", "step"],
+            ["handling", "lane-change"], ["abs"], ["abs", "utilisation"],
+            ["abs", "envelope", *BASE_ARGS["abs envelope"]], ["tyre", "run"], ["tyre", "sweep"],
+            ["tyre", "strains"], ["presets"],
+        ):  # fmt: skip
             try:
                 main(argv)
-            except BaseException:  # a failing warm-up only makes the cases slower
+            except BaseException:
                 pass
     finally:
         sys.stdout.flush()
