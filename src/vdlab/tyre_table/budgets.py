@@ -38,7 +38,12 @@ def steady_work(points: int, strips: int, elements: int, cambered: bool) -> floa
 
 
 def require_steady_budget(parameter: str, points: int, strips: int, elements: int, cambered):
-    """Refuse a steady sweep whose work exceeds :data:`MAX_BRISTLE_UPDATES`."""
+    """Refuse a steady sweep whose work exceeds :data:`MAX_BRISTLE_UPDATES`; the error names
+    ``parameter`` (the list), or ``strips``/``elements`` when one patch alone is too much."""
+    if steady_work(1, strips, elements, cambered) > MAX_BRISTLE_UPDATES:
+        # one point is over the budget: the patch, not the list; name its larger factor
+        # against the lab's usual patch (200 elements, 15 strips)
+        parameter = "strips" if strips / 15 > elements / 200 else "elements"
     require_within_budget(
         parameter,
         steady_work(points, strips, elements, cambered),
