@@ -164,3 +164,14 @@ def test_runs_beyond_the_work_budget_are_refused_before_they_start():
         sweep_table(tyre, slips, [4000.0], cambers)
     # the estimate that refused it: 20,001 x 13 points x 15 strips x 200 elements x 11 passes
     assert 20_001 * 13 * 15 * 200 * 11 > MAX_BRISTLE_UPDATES
+
+
+def test_a_patch_too_large_for_one_point_names_the_patch_not_the_list():
+    tyre = load_preset()
+    # 1 point x 10,000 strips x 10,000 elements = 1e8 x 1 pass is at the budget; with
+    # camber's 11 passes it is over for a single slip angle: the patch is the cause
+    with pytest.raises(WorkBudgetError, match=r"^strips: "):
+        sweep_table(tyre, np.radians([1.0]), [4000.0], [0.05], strips=10_000, elements=10_000)
+    # many points of an ordinary patch: the list is the cause
+    with pytest.raises(WorkBudgetError, match=r"^slip_angle: "):
+        sweep_table(tyre, np.radians(np.linspace(-10, 10, 20_001)), [4000.0], [0.05])
