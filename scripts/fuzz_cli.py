@@ -428,8 +428,16 @@ def make_fixtures(folder: Path) -> None:
     _write_broken_variants(folder, "abs-rig.toml")
 
 
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def _write_broken_variants(folder: Path, name: str) -> None:
-    """``nokey-NAME`` (the first key or column removed) and ``nan-NAME`` (numbers -> nan)."""
+    """``nokey-NAME`` (the first key or numeric column removed) and ``nan-NAME`` (numbers -> nan)."""
     text = (folder / name).read_text()
     if name.endswith(".json"):
         data = json.loads(text)
@@ -440,7 +448,10 @@ def _write_broken_variants(folder: Path, name: str) -> None:
     elif name.endswith(".csv"):
         lines = text.splitlines()
         rows = [line.split(",") for line in lines]
-        (folder / f"nokey-{name}").write_text("\n".join(",".join(r[1:]) for r in rows) + "\n")
+        # the first column of numbers (a leading text column such as ``model`` is a label)
+        drop = next((i for i, cell in enumerate(rows[1]) if _is_number(cell)), 0)
+        nokey = [r[:drop] + r[drop + 1 :] for r in rows]
+        (folder / f"nokey-{name}").write_text("\n".join(",".join(r) for r in nokey) + "\n")
         rows[1] = [rows[1][0]] + ["nan"] * (len(rows[1]) - 1)
         nan_text = "\n".join(",".join(r) for r in rows) + "\n"
     else:  # TOML and .tir: key = value lines
