@@ -11,6 +11,7 @@ from vdlab import sweep
 from vdlab.batch import grid_rows, run_batch_file
 from vdlab.batch.table import flatten
 from vdlab.cli.main import main
+from vdlab.errors import InputFileError
 
 SHORT = {"end-time": 1.0, "sample-time": 0.01}
 """A short run: the comparisons below concern bookkeeping, not the dynamics."""
@@ -222,3 +223,13 @@ def test_progress_counts_every_row_once_and_no_bar_off_a_terminal(monkeypatch):
     assert sum(done) == 3
     monkeypatch.setattr("sys.stderr", io.StringIO())  # not a terminal
     assert _progress_bar(3) is None
+
+
+def test_a_file_without_a_lab_column_or_default_is_refused_before_any_run(tmp_path):
+    path = tmp_path / "runs.csv"
+    path.write_text("speed,steer-deg\n20,1\n25,2\n")
+    # every row would carry the same "no lab" error: one line for the file instead
+    with pytest.raises(InputFileError, match=r"runs.csv' has no lab column; add one"):
+        run_batch_file(path)
+    table = run_batch_file(path, lab="cornering")  # a default lab makes it runnable
+    assert list(table["error"].isna()) == [True, True]

@@ -5,9 +5,16 @@ from __future__ import annotations
 import itertools
 import math
 
-from vdlab.batch.rows import MAX_RUNS, SUBCOMMAND_COLUMNS, BatchRow, BatchTable
+from vdlab.batch.rows import (
+    FILE_PARAMETER,
+    LAB_COLUMN,
+    MAX_RUNS,
+    SUBCOMMAND_COLUMNS,
+    BatchRow,
+    BatchTable,
+)
 from vdlab.batch.runner import RunSettings, available_cores, plan_units, run_in_process
-from vdlab.errors import ParameterError, WorkBudgetError
+from vdlab.errors import InputFileError, ParameterError, WorkBudgetError
 
 
 def grid_rows(grid: dict) -> list:
@@ -179,6 +186,14 @@ def run_batch_file(path, output=None, *, lab=None, format=None, **options):  # n
     if lab is not None:
         lab = adapter_of(lab).lab
     batch = read_batch_file(path)
+    if lab is None and LAB_COLUMN not in batch.columns:
+        # every row would fail alike: say it once, before any run
+        raise InputFileError(
+            f"{FILE_PARAMETER} = {batch.source!r} has no {LAB_COLUMN} column; add one "
+            f"(cornering, handling, abs, tyre) or give the lab of every row (--lab NAME)",
+            FILE_PARAMETER,
+            batch.source,
+        )
     settings = RunSettings(
         default_lab=lab,
         save_runs=_folder(options.pop("save_runs", None)),
