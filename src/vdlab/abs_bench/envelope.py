@@ -27,7 +27,13 @@ import numpy as np
 from vdlab.abs_bench.conditions import apply_conditions
 from vdlab.abs_bench.layout import MODULATOR_WHEEL_INDICES, WHEEL_LABELS
 from vdlab.abs_bench.parameters import RigParameters
-from vdlab.abs_bench.utilisation import adhesion_coefficient, braking_rate
+from vdlab.abs_bench.pneumatics import BUILD
+from vdlab.abs_bench.utilisation import (
+    PRESSURE_TOLERANCE,
+    SweepSample,
+    adhesion_coefficient,
+    braking_rate,
+)
 from vdlab.errors import ParameterError, UnknownNameError, WorkBudgetError
 
 ENVELOPE_AXES = {
@@ -48,6 +54,9 @@ R13's 0.75 [7])."""
 
 LONGEST_LOCK = 0.1
 """The longest a wheel may stay locked above the ECU's cut-out speed [s]."""
+
+ENVELOPE_PRESSURE_TOLERANCE = PRESSURE_TOLERANCE
+"""Width [Pa] to which an envelope's pressure sweep brackets the lock pressure."""
 
 RELATIVE_TOLERANCE = 0.01
 """ABS on may stop this much later or farther than ABS off, as a fraction [-] (or one ECU
@@ -272,7 +281,12 @@ def _sweep_key(rig: RigParameters):
 def evaluate_point(rig: RigParameters, k_cache: dict | None = None) -> dict:
     """Run ``rig`` with the ECU on and off and measure ε; returns the fields of an
     :class:`EnvelopePoint` except ``x`` and ``y``. ``k_cache`` keeps the pressure sweeps
-    of conditions already seen (a dict, filled in)."""
+    of conditions already seen (a dict, filled in).
+
+    One point on its own, with R13's full pressure sweep (:data:`PRESSURE_TOLERANCE`);
+    :func:`evaluate_group` evaluates the points of a grid that share a sweep together,
+    several times faster.
+    """
     from vdlab.abs_bench.rig import run_parameters
 
     off = run_parameters(rig.replace(ecu__enabled=False))
@@ -281,15 +295,18 @@ def evaluate_point(rig: RigParameters, k_cache: dict | None = None) -> dict:
     cache = k_cache if k_cache is not None else {}
     if key not in cache:
         cache[key] = adhesion_coefficient(rig)[0]
-    k_peak = cache[key]
+    return _fields(rig, on, off.metrics, cache[key])
+
+
+def _fields(rig, on, off_metrics, k_peak) -> dict:
     z_abs = braking_rate(on)
     epsilon = None if z_abs is None or not k_peak > 0.0 else z_abs / k_peak
     return {
-        "stopping_time_off": off.metrics.stopping_time,
+        "stopping_time_off": off_metrics.stopping_time,
         "stopping_time_on": on.metrics.stopping_time,
-        "stopping_distance_off": off.metrics.stopping_distance,
+        "stopping_distance_off": off_metrics.stopping_distance,
         "stopping_distance_on": on.metrics.stopping_distance,
-        "abs_off_locks": off.metrics.first_lock_time is not None,
+        "abs_off_locks": off_metrics.first_lock_time is not None,
         "k_peak": k_peak if k_peak > 0.0 else None,
         "z_abs": z_abs,
         "epsilon": epsilon,
@@ -299,28 +316,201 @@ def evaluate_point(rig: RigParameters, k_cache: dict | None = None) -> dict:
     }
 
 
-def envelope(
-    rig: RigParameters,
-    x: tuple,
-    y: tuple | None = None,
-    progress=None,
-) -> EnvelopeResult:
-    """ABS on against ABS off over a grid of one or two inputs.
+def ecu_stayed_out(run) -> bool:
+    """Whether the ECU of ``run`` never held or released a chamber.
 
-    Parameters
-    ----------
-    rig : RigParameters
-        The rig and every other condition.
-    x, y : (name, values)
-        An input of :data:`ENVELOPE_AXES` and its values (SI: m/s, Pa, N).
-    progress : callable, optional
-        Called with (points done, points in all) after each point.
-
-    Raises
-    ------
-    WorkBudgetError
-        More than :data:`MAX_ENVELOPE_POINTS` points.
+    Then the run is the conventional brake's run too: the ECU acts on the rig only
+    through the modulator valves, and with every valve passing the relay pressure all
+    along the physics are those of ECU off. The recorded valve modes show every command
+    when a command lasts at least one recorded step (a command lasts a whole ECU cycle,
+    so when ``output_step <= ecu.cycle_time``).
     """
+    p = run.parameters
+    if p.output_step > p.ecu.cycle_time:
+        return False
+    return not bool(np.any(run.valve_mode != BUILD))
+
+
+LOCKED_CUT_FRACTION = 0.8
+"""An envelope's ABS-off run stops at this fraction of v0 when every wheel is locked
+there; the rest of the stop is the locked slide's closed form (:func:`locked_slide`)."""
+
+
+@dataclass(frozen=True)
+class StopSummary:
+    """What an envelope needs of an ABS-off run: its stop and its first lock.
+
+    Attributes
+    ----------
+    stopping_time : float or None
+        [s] (None: the drums still turn at ``end_time``).
+    stopping_distance : float
+        [m], to the stop or to ``end_time``.
+    first_lock_time : float or None
+        [s] (None: no wheel locks).
+    slide_from : float or None
+        The drum speed [m/s] from which the stop was taken from the locked slide's closed
+        form (None: simulated to the end).
+    """
+
+    stopping_time: float | None
+    stopping_distance: float
+    first_lock_time: float | None
+    slide_from: float | None = None
+
+
+def locked_slide(run) -> StopSummary | None:
+    """The rest of the stop of a run that ended (``end_speed``) with every wheel locked,
+    in closed form; None if a wheel still turns (or the slip is regularised there).
+
+    With every wheel at ω = 0, a constant (or rising) chamber pressure keeps it there: the
+    brake holds any torque up to its capacity, which only grows, and each contact's force
+    is the friction at slip 1, F_i, constant while the drums turn faster than
+    ``slip_speed_floor``. The drums then obey ``M v̇ = -(ΣF_i + T_drag/R_d) - c v/R_d²``
+    (:mod:`vdlab.abs_bench.wheel_kernels`), solved exactly; with ``c = 0`` the
+    integrator's own steps are exact for it too. Below ``slip_speed_floor`` (0.05 m/s) the
+    simulation's slip of a locked wheel is ``v / v_floor`` < 1 and its friction differs:
+    the closed form keeps F_i there, which moves the stop by at most
+    ``(v_floor - stop_speed) / a`` (0.04 s at a deceleration a = 1 m/s²).
+    """
+    p = run.parameters
+    v_cut = float(run.vehicle_speed[-1])
+    if np.any(run.wheel_speed[-1] != 0.0) or not v_cut > max(p.slip_speed_floor, p.stop_speed):
+        return None
+    t_cut, d_cut = float(run.time[-1]), float(run.distance[-1])
+    a = (float(np.sum(run.longitudinal_force[-1])) + p.drag_torque / p.drum_radius) / (
+        p.equivalent_mass
+    )
+    b = p.drag_damping / (p.drum_radius**2 * p.equivalent_mass)
+    if not a > 0.0:
+        return None
+    if b > 0.0:
+        offset = a / b
+        span = math.log((v_cut + offset) / (p.stop_speed + offset)) / b
+
+        def travelled(tau):
+            return (v_cut + offset) * -math.expm1(-b * tau) / b - offset * tau
+    else:
+        span = (v_cut - p.stop_speed) / a
+
+        def travelled(tau):
+            return v_cut * tau - 0.5 * a * tau * tau
+
+    stopped = t_cut + span <= p.end_time
+    tau = span if stopped else p.end_time - t_cut
+    return StopSummary(
+        stopping_time=t_cut + span if stopped else None,
+        stopping_distance=d_cut + travelled(tau),
+        first_lock_time=run.metrics.first_lock_time,
+        slide_from=v_cut,
+    )
+
+
+def abs_off_stop(rig: RigParameters) -> tuple[StopSummary, SweepSample]:
+    """The ABS-off run of ``rig`` as an envelope needs it, and its pressure-sweep sample.
+
+    The run stops at :data:`LOCKED_CUT_FRACTION` of v0; if every wheel is locked there,
+    the stop is the locked slide's closed form (:func:`locked_slide`), else the run is
+    made again to the end. The sample's lock is that of the first part (a lock there is
+    inside R13's window).
+    """
+    from vdlab.abs_bench.rig import run_parameters
+
+    off = rig.replace(ecu__enabled=False)
+    cut = run_parameters(off, end_speed=LOCKED_CUT_FRACTION * rig.initial_speed)
+    if cut.vehicle_speed[-1] > LOCKED_CUT_FRACTION * rig.initial_speed:
+        # it ran to end_time: that is the whole run
+        return _summary(cut), SweepSample.of_run(cut)
+    slide = locked_slide(cut)
+    if slide is not None:
+        return slide, SweepSample(rig.pneumatics.control_pressure, True, None)
+    full = run_parameters(off)
+    return _summary(full), SweepSample.of_run(full)
+
+
+def _summary(run) -> StopSummary:
+    m = run.metrics
+    return StopSummary(m.stopping_time, m.stopping_distance, m.first_lock_time)
+
+
+def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE) -> list:
+    """The fields of :class:`EnvelopePoint` (as :func:`evaluate_point`) for points that
+    differ only in their control pressure, so that they share R13's pressure sweep.
+
+    Faster than one :func:`evaluate_point` each, with the same runs:
+
+    - where the ECU stayed out (:func:`ecu_stayed_out`), the ECU-on run is the ABS-off
+      run as well (no second run);
+    - an ABS-off run that locks every wheel early is simulated only until
+      :data:`LOCKED_CUT_FRACTION` of v0, the locked slide after it in closed form
+      (:func:`abs_off_stop`);
+    - the ABS-off runs are constant-pressure runs, samples of the pressure sweep: they
+      bracket the lock pressure, and the sweep bisects only between the two grid
+      pressures that bracket it, to ``pressure_tolerance`` (:data:`ENVELOPE_PRESSURE_TOLERANCE`).
+    """
+    from vdlab.abs_bench.rig import run_parameters
+
+    rigs = list(rigs)
+    if not rigs:
+        return []
+    key = _sweep_key(rigs[0])
+    if any(_sweep_key(rig) != key for rig in rigs[1:]):
+        raise ParameterError("rigs: the points of a group may differ only in control_pressure",
+                             "rigs")  # fmt: skip
+    runs = []
+    samples = []
+    for rig in rigs:
+        on = run_parameters(rig.replace(ecu__enabled=True))
+        if ecu_stayed_out(on):
+            off, sample = _summary(on), SweepSample.of_run(on)
+        else:
+            off, sample = abs_off_stop(rig)
+        samples.append(sample)
+        runs.append((rig, on, off))
+    k_peak = adhesion_coefficient(rigs[0], samples, pressure_tolerance)[0]
+    return [_fields(rig, on, off_metrics, k_peak) for rig, on, off_metrics in runs]
+
+
+@dataclass(frozen=True)
+class EnvelopePlan:
+    """An envelope's grid before it is run: the axes, the rig of every point and the
+    groups of points that share a pressure sweep (:func:`plan_envelope`).
+
+    Attributes
+    ----------
+    x_name, x_values, y_name, y_values
+        As :class:`EnvelopeResult`.
+    rigs : tuple of RigParameters
+        Every point's rig, row-major (``y`` outer, ``x`` inner).
+    groups : tuple of tuple of int
+        Indices into ``rigs`` of the points evaluated together (:func:`evaluate_group`);
+        each is one unit of work, and they may run in parallel.
+    """
+
+    x_name: str
+    x_values: tuple
+    y_name: str | None
+    y_values: tuple
+    rigs: tuple
+    groups: tuple
+
+    @property
+    def coordinates(self) -> list:
+        """``(x, y)`` of every point, in the order of :attr:`rigs` (y NaN for one axis)."""
+        return [(x, y) for y in (self.y_values or (math.nan,)) for x in self.x_values]
+
+    def result(self, fields: list) -> EnvelopeResult:
+        """The result from every point's fields (in the order of :attr:`rigs`)."""
+        points = tuple(
+            EnvelopePoint(x=x, y=y, **point)
+            for (x, y), point in zip(self.coordinates, fields, strict=True)
+        )
+        return EnvelopeResult(self.x_name, self.x_values, self.y_name, self.y_values, points)
+
+
+def plan_envelope(rig: RigParameters, x: tuple, y: tuple | None = None) -> EnvelopePlan:
+    """The grid of :func:`envelope` (checked against :data:`MAX_ENVELOPE_POINTS`), with
+    its points grouped by pressure sweep."""
     x_name, x_values = x[0], _check_axis(*x)
     y_name, y_values = (None, ()) if y is None else (y[0], _check_axis(*y))
     if y_name is not None and y_name == x_name:
@@ -332,8 +522,7 @@ def envelope(
             "use fewer values (a larger STEP)",
             "x",
         )
-    cache: dict = {}
-    points = []
+    rigs = []
     for y_value in y_values or (math.nan,):
         for x_value in x_values:
             changes = _conditions(x_name, x_value)
@@ -343,12 +532,53 @@ def envelope(
                     changes["wheel_loads"] = {**changes["wheel_loads"], **extra["wheel_loads"]}
                 else:
                     changes.update(extra)
-            point_rig = _apply(rig, changes)
-            fields = evaluate_point(point_rig, cache)
-            points.append(EnvelopePoint(x=x_value, y=y_value, **fields))
-            if progress is not None:
-                progress(len(points), count)
-    return EnvelopeResult(x_name, x_values, y_name, y_values, tuple(points))
+            rigs.append(_apply(rig, changes))
+    groups: dict = {}
+    for index, point_rig in enumerate(rigs):
+        groups.setdefault(_sweep_key(point_rig), []).append(index)
+    return EnvelopePlan(x_name, x_values, y_name, y_values, tuple(rigs),
+                        tuple(tuple(group) for group in groups.values()))  # fmt: skip
+
+
+def envelope(
+    rig: RigParameters,
+    x: tuple,
+    y: tuple | None = None,
+    progress=None,
+    pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE,
+) -> EnvelopeResult:
+    """ABS on against ABS off over a grid of one or two inputs.
+
+    Parameters
+    ----------
+    rig : RigParameters
+        The rig and every other condition.
+    x, y : (name, values)
+        An input of :data:`ENVELOPE_AXES` and its values (SI: m/s, Pa, N).
+    progress : callable, optional
+        Called with (points done, points in all) after each group of points
+        (:func:`evaluate_group`).
+    pressure_tolerance : float
+        Width [Pa] to which R13's pressure sweep brackets the lock pressure (default
+        :data:`ENVELOPE_PRESSURE_TOLERANCE`).
+
+    Raises
+    ------
+    WorkBudgetError
+        More than :data:`MAX_ENVELOPE_POINTS` points.
+    """
+    plan = plan_envelope(rig, x, y)
+    fields: list = [None] * len(plan.rigs)
+    done = 0
+    for group in plan.groups:
+        for index, point in zip(
+            group, evaluate_group([plan.rigs[i] for i in group], pressure_tolerance), strict=True
+        ):
+            fields[index] = point
+        done += len(group)
+        if progress is not None:
+            progress(done, len(plan.rigs))
+    return plan.result(fields)
 
 
 def _apply(rig, changes):

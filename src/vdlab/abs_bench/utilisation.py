@@ -121,6 +121,32 @@ def _locks_in_window(run) -> bool:
     return bool(np.any(run.slip[moving] >= p.lock_slip))
 
 
+@dataclass(frozen=True)
+class SweepSample:
+    """One constant-pressure run of the pressure sweep, ECU off (or ECU on where it never
+    acted: then the run is the same).
+
+    Attributes
+    ----------
+    pressure : float
+        Control pressure [Pa] (at or above the reservoir pressure: a full application).
+    locks : bool
+        Whether a wheel locks while the drums turn faster than 0.4 v0.
+    rate : float or None
+        The braking rate over R13's window [-] (None: the drums never reach 0.4 v0).
+    """
+
+    pressure: float
+    locks: bool
+    rate: float | None
+
+    @classmethod
+    def of_run(cls, run) -> SweepSample:
+        """The sample of a finished run (its control pressure, lock and rate)."""
+        return cls(run.parameters.pneumatics.control_pressure, _locks_in_window(run),
+                   braking_rate(run))  # fmt: skip
+
+
 def _window_run(rig: RigParameters, pressure: float):
     from vdlab.abs_bench.rig import run_parameters
 
@@ -129,18 +155,47 @@ def _window_run(rig: RigParameters, pressure: float):
     return run_parameters(trial, end_speed=0.999 * WINDOW_END * rig.initial_speed)
 
 
-def adhesion_coefficient(rig: RigParameters) -> tuple[float, float | None, int]:
+def adhesion_coefficient(
+    rig: RigParameters,
+    known=(),
+    pressure_tolerance: float = PRESSURE_TOLERANCE,
+) -> tuple[float, float | None, int]:
     """``k_M`` of the rig by the pressure sweep: ``(k_peak, lock pressure [Pa] or None,
-    runs)``; see the module docstring."""
-    high = rig.pneumatics.reservoir_pressure
-    best = 0.0
-    runs = 1
-    top = _window_run(rig, high)
-    if not _locks_in_window(top):
-        rate = braking_rate(top)
-        return (rate if rate is not None else 0.0), None, runs
-    low = 0.0
-    while high - low > PRESSURE_TOLERANCE:
+    runs)``; see the module docstring.
+
+    Parameters
+    ----------
+    rig : RigParameters
+        The rig; its control pressure and ECU do not matter.
+    known : iterable of SweepSample
+        Constant-pressure runs of the same rig already made (an envelope's ABS-off runs):
+        they bracket the lock pressure, so that the bisection starts between the highest
+        known pressure without a lock and the lowest with one. ``runs`` counts only the
+        new runs.
+    pressure_tolerance : float
+        Width [Pa] to which the lock pressure is bracketed (default
+        :data:`PRESSURE_TOLERANCE`).
+    """
+    top_pressure = rig.pneumatics.reservoir_pressure
+    samples = list(known)
+    runs = 0
+    # the relay valve cannot deliver more than the reservoir holds: any pressure at or
+    # above it is the same full application
+    tops = [s for s in samples if s.pressure >= top_pressure]
+    if not any(s.locks for s in samples):
+        if tops:
+            top = tops[0]
+        else:
+            top = SweepSample.of_run(_window_run(rig, top_pressure))
+            runs += 1
+        if not top.locks:
+            return (top.rate if top.rate is not None else 0.0), None, runs
+        samples.append(SweepSample(top_pressure, True, top.rate))
+    high = min(min(s.pressure for s in samples if s.locks), top_pressure)
+    below = [s for s in samples if not s.locks and s.pressure < high]
+    low = max((s.pressure for s in below), default=0.0)
+    best = max((s.rate for s in below if s.rate is not None), default=0.0)
+    while high - low > pressure_tolerance:
         middle = 0.5 * (low + high)
         run = _window_run(rig, middle)
         runs += 1
@@ -200,6 +255,7 @@ def adhesion_utilisation(rig: RigParameters, **changes) -> UtilisationResult:
 
 __all__ = [
     "R13_MINIMUM_EPSILON",
+    "SweepSample",
     "UtilisationResult",
     "adhesion_coefficient",
     "adhesion_utilisation",
