@@ -396,6 +396,11 @@ def locked_slide(run) -> StopSummary | None:
         def travelled(tau):
             return v_cut * tau - 0.5 * a * tau * tau
 
+    # below slip_speed_floor the closed form may be off by up to this much [s]: a stop so
+    # near the end of the run is left to the simulation (stopped within it or not)
+    doubt = (max(p.slip_speed_floor, p.stop_speed) - p.stop_speed) / a + p.time_step
+    if abs(t_cut + span - p.end_time) <= doubt:
+        return None
     stopped = t_cut + span <= p.end_time
     tau = span if stopped else p.end_time - t_cut
     return StopSummary(

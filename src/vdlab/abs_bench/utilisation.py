@@ -60,6 +60,8 @@ class UtilisationResult:
         reservoir pressure locks no wheel: then ``k_peak`` is the rate at that pressure).
     runs : int
         Number of constant-pressure runs of the sweep.
+    sweep : tuple of SweepSample
+        The sweep's constant-pressure runs, in the order they were made.
     """
 
     k_peak: float
@@ -68,9 +70,11 @@ class UtilisationResult:
     surface: str
     lock_pressure: float | None
     runs: int
+    sweep: tuple = ()
 
     def to_json_dict(self) -> dict:
-        """``{"k_peak", "z_abs", "epsilon", "surface", "lock_pressure", "runs"}``."""
+        """``{"k_peak", "z_abs", "epsilon", "surface", "lock_pressure", "runs", "sweep"}``
+        (``sweep``: ``{"pressure", "locks", "rate"}`` per run)."""
         return {
             "k_peak": self.k_peak,
             "z_abs": self.z_abs,
@@ -78,6 +82,9 @@ class UtilisationResult:
             "surface": self.surface,
             "lock_pressure": self.lock_pressure,
             "runs": self.runs,
+            "sweep": [
+                {"pressure": s.pressure, "locks": s.locks, "rate": s.rate} for s in self.sweep
+            ],
         }
 
     def __repr__(self) -> str:
@@ -159,6 +166,7 @@ def adhesion_coefficient(
     rig: RigParameters,
     known=(),
     pressure_tolerance: float = PRESSURE_TOLERANCE,
+    record: list | None = None,
 ) -> tuple[float, float | None, int]:
     """``k_M`` of the rig by the pressure sweep: ``(k_peak, lock pressure [Pa] or None,
     runs)``; see the module docstring.
@@ -175,6 +183,8 @@ def adhesion_coefficient(
     pressure_tolerance : float
         Width [Pa] to which the lock pressure is bracketed (default
         :data:`PRESSURE_TOLERANCE`).
+    record : list, optional
+        Receives a :class:`SweepSample` of each new run.
     """
     top_pressure = rig.pneumatics.reservoir_pressure
     samples = list(known)
@@ -188,6 +198,8 @@ def adhesion_coefficient(
         else:
             top = SweepSample.of_run(_window_run(rig, top_pressure))
             runs += 1
+            if record is not None:
+                record.append(top)
         if not top.locks:
             return (top.rate if top.rate is not None else 0.0), None, runs
         samples.append(SweepSample(top_pressure, True, top.rate))
@@ -199,6 +211,8 @@ def adhesion_coefficient(
         middle = 0.5 * (low + high)
         run = _window_run(rig, middle)
         runs += 1
+        if record is not None:
+            record.append(SweepSample.of_run(run))
         if _locks_in_window(run):
             high = middle
         else:
@@ -229,7 +243,8 @@ def adhesion_utilisation(rig: RigParameters, **changes) -> UtilisationResult:
 
     if changes:
         rig = rig.replace(**changes)
-    k_peak, lock_pressure, runs = adhesion_coefficient(rig)
+    sweep: list = []
+    k_peak, lock_pressure, runs = adhesion_coefficient(rig, record=sweep)
     abs_run = run_parameters(
         rig.replace(ecu__enabled=True),
         end_speed=0.999 * WINDOW_END * rig.initial_speed,
@@ -250,6 +265,7 @@ def adhesion_utilisation(rig: RigParameters, **changes) -> UtilisationResult:
         surface=surface_label(rig),
         lock_pressure=None if lock_pressure is None else float(lock_pressure),
         runs=runs + 1,
+        sweep=tuple(sweep),
     )
 
 

@@ -21,10 +21,12 @@ from bokeh.models import ColumnDataSource
 
 from vdlab import abs_bench as core
 from vdlab.gui import abs_tasks as tasks
+from vdlab.gui.abs_maps import ExperimentsView
 from vdlab.gui.abs_state import (
     FIELDS,
     GENERAL,
     HISTORY_COLUMNS,
+    SAME_SURFACE,
     WHEEL_FIELDS,
     AbsSession,
     history_row,
@@ -107,6 +109,25 @@ class AbsPage(LabPage):
             description="Friction–slip curve; 'drum' is calibrated to the paper's rig.",
             sizing_mode="stretch_width",
         )
+        side_options = {"same as above": SAME_SURFACE, **{name: name for name in SURFACE_NAMES}}
+        self.surface_left = pn.widgets.Select(
+            name="Left drums' surface (1l, 2l, 3l)", options=side_options,
+            value=state.values.get("surface_left", SAME_SURFACE), width=150,
+            css_classes=["vdlab-surface-left"],
+        )  # fmt: skip
+        self.surface_right = pn.widgets.Select(
+            name="Right drums' surface (1r, 2r, 3r)", options=side_options,
+            value=state.values.get("surface_right", SAME_SURFACE), width=150,
+            css_classes=["vdlab-surface-right"],
+        )  # fmt: skip
+        self.reference = pn.widgets.RadioButtonGroup(
+            options={"wheel-based estimate": "wheels", "fifth wheel (drum speed)": "fifth-wheel"},
+            value=state.values.get("reference", "wheels"),
+            color="primary",
+            variant="outline",
+            sizing_mode="stretch_width",
+            css_classes=["vdlab-reference"],
+        )
         self.select = pn.widgets.RadioButtonGroup(
             options={"select-low": "low", "select-high": "high", "individual": "individual"},
             value=state.values["select"],
@@ -139,9 +160,11 @@ class AbsPage(LabPage):
         self.general_error = general_error_pane()
         self.preset_error = file_error_pane()
         self.surface_error = file_error_pane()
+        self.side_error = file_error_pane()
         self.results_pane = LiveHTML(css_classes=["vdlab-abs-results"])
         self.history_pane = LiveHTML(css_classes=["vdlab-abs-history"])
         self.report = report_download(self)
+        self.experiments = ExperimentsView(self)
 
     # ------------------------------------------------------------------ figures
     def _build_figures(self) -> None:
@@ -202,14 +225,16 @@ class AbsPage(LabPage):
         on_speed.y_range = off_speed.y_range
         on_speed.x_range = off_speed.x_range
         self.compare_figures[True][1].x_range = off_speed.x_range
-        for fig in self.all_figures():
+        for fig in self.all_figures()[:-3]:
             style_legend(fig)
 
     def all_figures(self):
         """Every Bokeh figure of the page."""
-        return [self.fig_speed, self.fig_slip, self.fig_pressure] + [
-            fig for pair in self.compare_figures.values() for fig in pair
-        ]
+        return (
+            [self.fig_speed, self.fig_slip, self.fig_pressure]
+            + [fig for pair in self.compare_figures.values() for fig in pair]
+            + self.experiments.figures()
+        )
 
     # ------------------------------------------------------------------- wiring
     def _wire(self) -> None:
@@ -217,12 +242,19 @@ class AbsPage(LabPage):
         self.preset.param.watch(self._on_preset, "value")
         self.surface.param.watch(lambda event: self._on_field("surface", event.new), "value")
         self.select.param.watch(lambda event: self._on_field("select", event.new), "value")
+        for key in ("reference", "surface_left", "surface_right"):
+            getattr(self, key).param.watch(
+                lambda event, key=key: self._on_field(key, event.new), "value"
+            )
         self.abs_switch.param.watch(self._on_abs_switch, "value")
         self.wheel.param.watch(self._on_wheel, "value")
         self.calculate.on_click(lambda event: self.run())
 
     def _on_field(self, key: str, value) -> None:
         if self._syncing:
+            return
+        if key.startswith("map_"):
+            self.experiments.on_field(key, value)
             return
         self.state.set_value(key, value)
         if key == "vertical_load":
@@ -252,12 +284,16 @@ class AbsPage(LabPage):
         self._syncing = True
         try:
             for key in self.fields:
-                self._set_field_text(key, self.state.values.get(key))
+                if not key.startswith("map_"):
+                    self._set_field_text(key, self.state.values.get(key))
             self.surface.value = self.state.values["surface"]
             self.select.value = self.state.values["select"]
+            for key in ("reference", "surface_left", "surface_right"):
+                getattr(self, key).value = self.state.values.get(key)
             self.abs_switch.value = bool(self.state.values["abs_on"])
         finally:
             self._syncing = False
+        self.experiments.sync()
 
     # --------------------------------------------------------------------- runs
     def _prepare(self):
@@ -297,7 +333,10 @@ class AbsPage(LabPage):
         errors = self.state.errors
         self._show_field_errors()
         show_error(self.preset_error, errors.get("preset"))
-        show_error(self.surface_error, errors.get("surface") or errors.get("select"))
+        show_error(self.surface_error, errors.get("surface") or errors.get("select")
+                   or errors.get("reference"))  # fmt: skip
+        show_error(self.side_error, errors.get("surface_left") or errors.get("surface_right"))
+        self.experiments.refresh_errors()
         show_error(self.general_error, errors.get(GENERAL))
         self.export_csv.disabled = not self.state.runs
 
@@ -336,8 +375,12 @@ class AbsPage(LabPage):
             self.field_boxes["control_pressure_bar"],
             self.field_boxes["end_time"],
             self.surface,
+            pn.Row(self.surface_left, self.surface_right, margin=0),
+            self.side_error,
             pn.pane.HTML("Two-wheel modulators MB, MC:", styles={"font-size": "13px"}),
             self.select,
+            pn.pane.HTML("ECU reference speed:", styles={"font-size": "13px"}),
+            self.reference,
             self.surface_error,
         )
         load_card = card(
@@ -384,7 +427,7 @@ class AbsPage(LabPage):
                 sizing_mode="stretch_width",
             ),
         )
-        main = pn.Column(
+        single = pn.Column(
             pn.Row(
                 pn.Column(plots_card, sizing_mode="stretch_width"),
                 pn.Column(results_card, width=430),
@@ -394,6 +437,16 @@ class AbsPage(LabPage):
             compare_card,
             sizing_mode="stretch_width",
         )
+        main = pn.Tabs(
+            ("Single stop", single),
+            ("Heat map", self.experiments.heat_map_tab()),
+            ("R13 utilisation", self.experiments.utilisation_tab()),
+            sizing_mode="stretch_width",
+            css_classes=["vdlab-abs-tabs"],
+        )
+        self.experiments.sync()
+        self.experiments.draw_heat_map()
+        self.experiments.draw_utilisation()
         return pn.Row(sidebar, main, sizing_mode="stretch_width", css_classes=["vdlab-abs"])
 
 

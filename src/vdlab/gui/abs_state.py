@@ -25,6 +25,12 @@ from vdlab.abs_bench.conditions import apply_conditions
 from vdlab.abs_bench.presets import DEFAULT_PRESET
 from vdlab.errors import VdlabInputError
 from vdlab.gui import abs_tasks as tasks
+from vdlab.gui.abs_experiments import (
+    MAP_CHOICE_KEYS,
+    MAP_NUMBER_KEYS,
+    HeatMap,
+    HeatMapSettings,
+)
 from vdlab.gui.fields import FieldSpec, number_text, one_line, specs_by_key
 from vdlab.gui.history import RunHistory, describe_changes
 from vdlab.gui.worker import RunTimeout
@@ -63,9 +69,16 @@ WHEEL_FIELDS = tuple(
     for label in core.WHEEL_LABELS
 )  # fmt: skip
 FIELD_SPECS = specs_by_key(FIELDS, WHEEL_FIELDS)
-CHOICES = {"surface": SURFACE_NAMES, "select": core.SELECT_MODES}
+SAME_SURFACE = "same"
+"""Value of a side's surface field while that side runs on the surface of both."""
+
+CHOICES = {"surface": SURFACE_NAMES, "select": core.SELECT_MODES,
+           "reference": core.REFERENCE_SOURCES,
+           "surface_left": (SAME_SURFACE, *SURFACE_NAMES),
+           "surface_right": (SAME_SURFACE, *SURFACE_NAMES)}  # fmt: skip
 CHOICE_LABELS = {"surface": "Tyre–drum surface", "select": "Two-wheel modulators",
-                 "preset": "Preset"}  # fmt: skip
+                 "reference": "ECU reference speed", "surface_left": "Left drums' surface",
+                 "surface_right": "Right drums' surface", "preset": "Preset"}  # fmt: skip
 
 # errors raised by the core name the core's parameter; the page shows them at its field
 _CORE_PARAMETER_TO_FIELD = {
@@ -77,17 +90,29 @@ _CORE_PARAMETER_TO_FIELD = {
     "output_step": "end_time",
     "vertical_load": "vertical_load",
     "surface": "surface",
+    "surface_left": "surface_left",
+    "surface_right": "surface_right",
     "select": "select",
+    "ecu.select": "select",
+    "reference": "reference",
+    "ecu.reference": "reference",
     "preset": "preset",
 }
 
 SETTING_NAMES = {"initial_speed": "v0", "control_pressure_bar": "p_c", "vertical_load": "F_z",
                  "surface": "surface", "select": "select", "end_time": "t_max",
+                 "reference": "reference", "surface_left": "left", "surface_right": "right",
                  **{f"{WHEEL_FIELD_PREFIX}{w}": f"F_z {w}" for w in core.WHEEL_LABELS}}  # fmt: skip
 
 SERIES_UNITS = {"t": "s", "v": "m/s", "u": "m/s", "vref": "m/s", "s": "-", "ps": "-",
                 "pc": "bar", "pch": "bar"}  # fmt: skip
 """Units of the plotted columns (pressures in bar, as the fields)."""
+
+
+def _side_surface(friction) -> str:
+    if friction is None:
+        return SAME_SURFACE
+    return friction.name if friction.name in SURFACE_NAMES else SAME_SURFACE
 
 
 def format_number(value, digits: int = 3) -> str:
@@ -136,6 +161,12 @@ class AbsSession:
         self.runs: dict[bool, core.AbsRunResult] = {}
         self.history = RunHistory() if burst_seconds is None else RunHistory(burst_seconds)
         self.changed_since_run: list[str] = []
+        self.map_settings = HeatMapSettings()
+        """The heat map's fields (:mod:`vdlab.gui.abs_experiments`)."""
+        self.heat_map: HeatMap | None = None
+        """The last heat map (possibly still filling), or None."""
+        self.utilisation: dict | None = None
+        """The last R13 utilisation result (:func:`~vdlab.gui.abs_experiments.utilisation_summary`)."""
         self.apply_preset(preset or DEFAULT_PRESET)
 
     @property
@@ -162,6 +193,9 @@ class AbsSession:
             end_time=rig.end_time,
             surface=rig.friction.name if rig.friction.name in SURFACE_NAMES else "drum",
             select=rig.ecu.select,
+            reference=rig.ecu.reference,
+            surface_left=_side_surface(rig.friction_left),
+            surface_right=_side_surface(rig.friction_right),
             abs_on=rig.ecu.enabled,
         )
         for label, load in zip(core.WHEEL_LABELS, loads, strict=True):
@@ -209,13 +243,16 @@ class AbsSession:
                 require_choice(key, self.values.get(key), choices)
             except VdlabInputError as error:
                 errors[key] = field_message(key, error)
+        # the heat map's own fields: shown at once, but they never stop a run
+        errors.update(self.map_settings.check())
         self.errors = errors
         return errors
 
     def validate(self):
         """The rig with the fields' conditions, or None (the messages are set)."""
         errors = self.check_fields()
-        if any(key != "preset" and key != GENERAL for key in errors) or self.rig is None:
+        blocking = [k for k in errors if k not in ("preset", GENERAL) and not k.startswith("map_")]
+        if blocking or self.rig is None:
             return None
         try:
             return self.conditions()
@@ -227,6 +264,8 @@ class AbsSession:
     def conditions(self):
         """The rig with the fields' conditions (raises VdlabInputError if one is bad)."""
         loads = {label: self.number(f"{WHEEL_FIELD_PREFIX}{label}") for label in core.WHEEL_LABELS}
+        sides = {f"surface_{side}": self.values.get(f"surface_{side}", SAME_SURFACE)
+                 for side in ("left", "right")}  # fmt: skip
         return apply_conditions(
             self.rig,
             initial_speed=self.number("initial_speed"),
@@ -234,7 +273,9 @@ class AbsSession:
             wheel_loads=loads,
             surface=self.values["surface"],
             select=self.values["select"],
+            reference=self.values.get("reference", "wheels"),
             end_time=self.number("end_time"),
+            **{key: value for key, value in sides.items() if value != SAME_SURFACE},
         )
 
     def settings(self) -> dict:
@@ -249,6 +290,9 @@ class AbsSession:
             settings[f"{WHEEL_FIELD_PREFIX}{label}"] = load
         settings["surface"] = str(self.values["surface"])
         settings["select"] = str(self.values["select"])
+        settings["reference"] = str(self.values.get("reference", "wheels"))
+        for side in ("left", "right"):
+            settings[f"surface_{side}"] = str(self.values.get(f"surface_{side}", SAME_SURFACE))
         return settings
 
     # ------------------------------------------------------------- calculation
@@ -296,6 +340,40 @@ class AbsSession:
                 f"The calculation failed ({one_line(error)}); the server log has the details."
             )
 
+    # ------------------------------------------------------------ experiments
+    def set_map_value(self, key: str, value) -> str | None:
+        """Store one heat-map field's raw value; return its message (or None)."""
+        self.map_settings.values[key] = value
+        self.check_fields()
+        return self.errors.get(key)
+
+    def start_heat_map(self):
+        """The envelope plan of the heat map for the current conditions (and an empty
+        :attr:`heat_map` to fill), or None when a field is bad (the messages are set)."""
+        rig = self.validate()
+        if rig is None:
+            self.errors.setdefault(GENERAL, "Correct the fields marked before the heat map")
+            return None
+        plan = self.map_settings.plan(rig)
+        self.errors.update(self.map_settings.errors)
+        if plan is None:
+            return None
+        self.heat_map = HeatMap.start(self.map_settings, plan)
+        return plan
+
+    def experiment_error(self, what: str, error: BaseException, budget: float) -> str:
+        """The message of a failed heat map or utilisation test (never a traceback)."""
+        if isinstance(error, RunTimeout):
+            return (f"{what}: a part took longer than {error.seconds:g} s and was stopped; "
+                    "use fewer points or a shorter longest run")  # fmt: skip
+        if isinstance(error, VdlabInputError):
+            field = field_for(error)
+            if field in FIELD_SPECS or field in CHOICE_LABELS:
+                return f"{what}: {field_message(field, error)}"
+            return f"{what}: {one_line(error)}"
+        logger.error("ABS %s failed: %s", what, one_line(error))
+        return f"{what} failed ({one_line(error)}); the server log has the details."
+
     @property
     def result(self):
         """The run shown in the main plots (ECU on or off as the switch says), or None."""
@@ -333,7 +411,15 @@ class AbsSession:
         """The results table: (quantity, unit, ECU off, ECU on), as shown."""
         if not self.runs:
             return []
-        return results_rows(self.runs[False].metrics, self.runs[True].metrics)
+        rows = results_rows(self.runs[False].metrics, self.runs[True].metrics)
+        forces = [self.runs[on].side_forces() for on in (False, True)]
+        sides = [(name, "N", *(f"{f[key]:.0f}" for f in forces))
+                 for key, name in (("left", "Braking force, left drums (mean)"),
+                                   ("right", "Braking force, right drums (mean)"),
+                                   ("difference", "Braking force, left − right"))]  # fmt: skip
+        # after the stop's figures, before the per-wheel rows: the split-μ experiment's
+        # result is read at a glance
+        return rows[:5] + sides + rows[5:]
 
     def history_rows(self) -> list[dict]:
         """The history table, newest first (:func:`history_row`)."""
@@ -357,6 +443,9 @@ class AbsSession:
         keys = (*FIELD_SPECS, *CHOICES, "abs_on", "wheel")
         return {"version": 1, "preset": self.preset,
                 "values": {key: self.values.get(key) for key in keys},
+                "map": dict(self.map_settings.values),
+                "heat_map": None if self.heat_map is None else self.heat_map.to_saved(),
+                "utilisation": self.utilisation,
                 "history": self.history.to_saved()}  # fmt: skip
 
     def restore(self, data: dict) -> None:
@@ -369,6 +458,13 @@ class AbsSession:
         for key in (*FIELD_SPECS, *CHOICES, "abs_on", "wheel"):
             if values.get(key) is not None:
                 self.values[key] = values[key]
+        for key, value in (data.get("map") or {}).items():
+            if key in (*MAP_NUMBER_KEYS, *MAP_CHOICE_KEYS) and value is not None:
+                self.map_settings.values[key] = value
+        if data.get("heat_map"):
+            self.heat_map = HeatMap.from_saved(data["heat_map"])
+        if isinstance(data.get("utilisation"), dict):
+            self.utilisation = data["utilisation"]
         self.history.restore(data.get("history") or {})
         self.changed_since_run = []
         self.validate()
@@ -378,8 +474,11 @@ class AbsSession:
         query = {"preset": self.preset} if self.preset else {}
         for key in FIELD_SPECS:
             query[key] = number_text(self.values.get(key))
-        query.update(surface=self.values.get("surface"), select=self.values.get("select"),
-                     abs="on" if self.values.get("abs_on") else "off")  # fmt: skip
+        for key in CHOICES:
+            query[key] = self.values.get(key)
+        query["abs"] = "on" if self.values.get("abs_on") else "off"
+        for key in (*MAP_CHOICE_KEYS, *MAP_NUMBER_KEYS):
+            query[key] = number_text(self.map_settings.values.get(key))
         return {key: str(value) for key, value in query.items() if value is not None}
 
     def apply_query(self, query: dict) -> None:
@@ -397,6 +496,10 @@ class AbsSession:
                 self.values[key] = query[key]
         if query.get("abs") in ("on", "off"):
             self.values["abs_on"] = query["abs"] == "on"
+        for key in (*MAP_CHOICE_KEYS, *MAP_NUMBER_KEYS):
+            if key in query:
+                # kept as typed: a bad value is shown at its field
+                self.map_settings.values[key] = query[key]
         self.validate()
 
 

@@ -26,3 +26,17 @@ def warm_up() -> None:
     """Brake the paper rig briefly once, so that its kernels are loaded."""
     rig = core.load_preset("paper-rig")
     core.simulate(rig, ecu__enabled=True, end_time=0.05)
+
+
+def envelope_group(rigs) -> list:
+    """The fields of the heat map's points that share a pressure sweep
+    (:func:`vdlab.abs_bench.envelope.evaluate_group`): one unit of the page's work."""
+    from vdlab.abs_bench.envelope import evaluate_group
+
+    return evaluate_group(rigs)
+
+
+def utilisation(rig):
+    """The R13 adhesion-utilisation experiment of the rig
+    (:func:`vdlab.abs_bench.adhesion_utilisation`, with its pressure sweep)."""
+    return core.adhesion_utilisation(rig)
