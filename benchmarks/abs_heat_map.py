@@ -114,8 +114,10 @@ def main() -> None:
         pairs = [(a[key], b.__getattribute__(key)) for a, b in zip(old, new.points, strict=True)]
         diffs = [abs(a - b) for a, b in pairs if a is not None and b is not None]
         mismatched = sum((a is None) != (b is None) for a, b in pairs)
-        print(f"  {key:24s} {max(diffs, default=0.0):.2e} {unit}"
-              + (f" ({mismatched} stopped in one way only)" if mismatched else ""))
+        print(
+            f"  {key:24s} {max(diffs, default=0.0):.2e} {unit}"
+            + (f" ({mismatched} stopped in one way only)" if mismatched else "")
+        )
 
 
 if __name__ == "__main__":
