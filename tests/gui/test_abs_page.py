@@ -133,3 +133,26 @@ def test_abs_page_renders_in_the_browser(gui_server, new_page, bokeh_data):
     local = urlparse(gui_server.url).netloc  # http, ws and blob URLs of the server itself
     foreign = [url for url in requests if urlparse(url.replace("blob:", "")).netloc != local]
     assert requests and not foreign
+
+
+@pytest.mark.browser
+def test_reference_switch_and_heat_map_in_the_browser(gui_server, new_page, bokeh_data):
+    from browser_actions import set_field, wait_for_run
+
+    # a small map from the address (3 loads x 2 pressures), as a shared link gives it
+    query = "map_x_from=2000&map_x_to=4000&map_x_points=3&map_y_from=4&map_y_points=2"
+    page, _ = new_page(gui_server.page_url("abs") + "?" + query)
+    wait_for_run(page, 1)
+    page.locator(".vdlab-reference button", has_text="fifth wheel").first.click()
+    wait_for_run(page, 2)
+    page.locator(".bk-tab", has_text="Heat map").first.click()
+    set_field(page, "map_y_to", "abc")
+    page.locator(
+        ".vdlab-error-text", has_text="Heat map y: control pressure to [bar]"
+    ).first.wait_for(timeout=30_000)
+    set_field(page, "map_y_to", "8")
+    page.get_by_role("button", name="Compute the heat map").click()
+    page.locator('span[data-done="6"][data-total="6"]').first.wait_for(timeout=120_000)
+    gains = bokeh_data(page, "abs-heat-map", "gain")
+    # 8 bar locks every wheel without ABS at these loads: ABS saves metres of distance
+    assert len(gains) == 6 and all(gain > 1.0 for gain in gains[3:])

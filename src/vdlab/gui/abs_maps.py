@@ -45,7 +45,8 @@ UTILISATION_TIME_BUDGET = 60.0
 """Longest the R13 test may take [s] (a dozen short runs, about a second)."""
 
 GAIN_PALETTE = ("#B2182B", "#EF8A62", "#FDDBC7", "#F7F7F7", "#D1E5F0", "#67A9CF", "#2166AC")
-EPSILON_PALETTE = ("#FDE725", "#90D743", "#35B779", "#21918C", "#31688E", "#443983", "#440154")
+EPSILON_PALETTE = ("#FFFFCC", "#D9F0A3", "#ADDD8E", "#78C679", "#41AB5D", "#238443")
+"""Light to mid green: the cell's black text stays readable on every colour."""
 
 
 def _map_figure(title: str, colour_title: str, palette):
@@ -74,9 +75,9 @@ class ExperimentsView:
     def _build_widgets(self) -> None:
         settings = self.state.map_settings
         options = {label: key for key, (label, *_) in MAP_AXES.items()}
-        self.map_x = pn.widgets.Select(name="Heat map x: input", options=options,
+        self.map_x = pn.widgets.Select(label="Heat map x: input", options=options,
                                        value=settings.values.get("map_x"), width=200)  # fmt: skip
-        self.map_y = pn.widgets.Select(name="Heat map y: input", options=options,
+        self.map_y = pn.widgets.Select(label="Heat map y: input", options=options,
                                        value=settings.values.get("map_y"), width=200)  # fmt: skip
         for key in MAP_NUMBER_KEYS:
             self.page._add_number_field(settings.spec(key), settings.values.get(key))
@@ -97,6 +98,11 @@ class ExperimentsView:
                                               "gain_text", "epsilon_text")}  # fmt: skip
         empty["gain_text"] = empty["epsilon_text"] = []
         self.map_source = ColumnDataSource(dict(empty), name="abs-heat-map")
+        titles = {side: MAP_AXES[self.state.map_settings.values.get(f"map_{side}")
+                                 if self.state.map_settings.values.get(f"map_{side}") in MAP_AXES
+                                 else "vertical_load"] for side in "xy"}  # fmt: skip
+        self._initial_titles = {side: f"{label} [{unit}]" for side, (label, unit, *_)
+                                in titles.items()}  # fmt: skip
         self.fig_gain, self.gain_mapper = _map_figure(
             "Stopping-distance gain, ABS off − on [m]", "[m]", GAIN_PALETTE
         )
@@ -106,6 +112,9 @@ class ExperimentsView:
         hover = [("x", "@x{0.[00]}"), ("y", "@y{0.[00]}"), ("ABS off", "@d_off{0.00} m"),
                  ("ABS on", "@d_on{0.00} m"), ("gain", "@gain{0.00} m"),
                  ("ε", "@epsilon{0.000}")]  # fmt: skip
+        for fig in (self.fig_gain, self.fig_epsilon):
+            fig.xaxis.axis_label = self._initial_titles["x"]
+            fig.yaxis.axis_label = self._initial_titles["y"]
         self.rects = {}
         for fig, column, mapper in ((self.fig_gain, "gain", self.gain_mapper),
                                     (self.fig_epsilon, "epsilon", self.epsilon_mapper)):  # fmt: skip
@@ -236,13 +245,20 @@ class ExperimentsView:
         gain, epsilon = heat_map.grid("gain"), heat_map.grid("epsilon")
         d_off, d_on = heat_map.grid("stopping_distance_off"), heat_map.grid("stopping_distance_on")
 
-        def texts(values, digits):
-            return ["" if not math.isfinite(v) else f"{v:.{digits}f}" for v in values.ravel()]
+        def texts(values, digits, quiet=None):
+            out = ["" if not math.isfinite(v) else f"{v:.{digits}f}" for v in values.ravel()]
+            if quiet is not None:
+                out = [f"({t})" if t and q else t for t, q in zip(out, quiet, strict=True)]
+            return out
+
+        # ε where ABS off locks no wheel is no R13 figure (its test needs a pressure that
+        # locks): shown in brackets
+        quiet = [point is not None and not point["abs_off_locks"] for point in heat_map.points]
 
         self.map_source.data = {
             "x": xs.ravel(), "y": ys.ravel(), "gain": gain.ravel(), "epsilon": epsilon.ravel(),
             "d_off": d_off.ravel(), "d_on": d_on.ravel(), "gain_text": texts(gain, 1),
-            "epsilon_text": texts(epsilon, 2),
+            "epsilon_text": texts(epsilon, 2, quiet),
         }  # fmt: skip
         width = _cell(heat_map.x_values)
         height = _cell(heat_map.y_values)

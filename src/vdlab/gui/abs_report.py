@@ -5,7 +5,15 @@ the whole history and the core's figures."""
 from __future__ import annotations
 
 from vdlab.gui import abs_tasks as tasks
-from vdlab.gui.abs_state import FIELDS, HISTORY_COLUMNS, WHEEL_FIELDS, AbsSession, history_row
+from vdlab.gui.abs_experiments import utilisation_rows
+from vdlab.gui.abs_state import (
+    CHOICE_LABELS,
+    FIELDS,
+    HISTORY_COLUMNS,
+    WHEEL_FIELDS,
+    AbsSession,
+    history_row,
+)
 from vdlab.gui.fields import number_text
 from vdlab.gui.history import history_table_html
 from vdlab.gui.report import ReportSection, lab_figures, table_html
@@ -21,6 +29,8 @@ def abs_section(saved: dict) -> ReportSection:
         rows.append((spec.label, number_text(session.values.get(spec.key)), spec.unit))
     rows += [("Tyre–drum surface", session.values.get("surface"), ""),
              ("Two-wheel modulators MB, MC", f"select-{session.values.get('select')}", "")]  # fmt: skip
+    rows += [(CHOICE_LABELS[key], str(session.values.get(key)), "")
+             for key in ("surface_left", "surface_right", "reference")]  # fmt: skip
     section.blocks.append(("Rig and conditions", table_html(("input", "value", "unit"), rows)))
     rig = session.validate()
     if rig is None:
@@ -32,6 +42,17 @@ def abs_section(saved: dict) -> ReportSection:
             ("quantity", "unit", "ABS off", "ABS on"), session.results_rows())))  # fmt: skip
         section.note = session.summary()
         section.figures.extend(lab_figures("abs", {"on": runs[True], "off": runs[False]}))
+    heat_map = session.heat_map
+    if heat_map is not None and heat_map.done_points:
+        state = "complete" if heat_map.finished else (
+            f"{heat_map.done_points} of {len(heat_map.points)} points")  # fmt: skip
+        columns = (heat_map.axis_title("x"), heat_map.axis_title("y"), "ABS off [m]",
+                   "ABS on [m]", "gain off − on [m]", "ε [-]")  # fmt: skip
+        section.blocks.append((f"Heat map ({state}): stopping distance and ε",
+                               table_html(columns, heat_map.table_rows())))  # fmt: skip
+    if session.utilisation:
+        section.blocks.append(("Adhesion utilisation (UNECE R13 Annex 13)", table_html(
+            ("quantity", "value", "unit"), utilisation_rows(session.utilisation))))  # fmt: skip
     count = len(session.history.records)
     if count:
         section.blocks.append((f"Run history ({count} runs, newest first)", history_table_html(
