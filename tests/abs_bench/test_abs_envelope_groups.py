@@ -18,7 +18,11 @@ from vdlab.abs_bench.envelope import (
     plan_envelope,
 )
 from vdlab.abs_bench.rig import run_parameters
-from vdlab.abs_bench.utilisation import PRESSURE_TOLERANCE
+from vdlab.abs_bench.utilisation import (
+    PRESSURE_TOLERANCE,
+    adhesion_coefficient,
+    lock_pressure_guess,
+)
 
 # 4 bar at 4000 N locks no wheel (the ECU stays out); 6 and 8 bar lock every wheel early
 PRESSURES = (4e5, 6e5, 8e5)
@@ -88,3 +92,13 @@ def test_a_grid_over_load_and_pressure_makes_one_group_per_load(paper_rig):
     plan = plan_envelope(paper_rig, ("initial_speed", [8.0, 12.0]),
                          ("vertical_load", [2000.0, 4000.0]))  # fmt: skip
     assert plan.groups == ((0,), (1,), (2,), (3,))
+
+
+@pytest.mark.parametrize("load", [1000.0, 5000.0])
+def test_the_quasi_static_lock_pressure_is_near_the_swept_one(paper_rig, load):
+    rig = apply_conditions(paper_rig, vertical_load=load)
+    swept = adhesion_coefficient(rig)[1]
+    # the brake torque that holds the tyre at its peak while the wheel slows with the
+    # drums, against the sweep's dynamic lock (bracketed to 500 Pa): within 1 % (the
+    # guess only saves runs, but a poor one would save none)
+    assert lock_pressure_guess(rig) == pytest.approx(swept, rel=0.01)

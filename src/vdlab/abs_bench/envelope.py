@@ -33,6 +33,7 @@ from vdlab.abs_bench.utilisation import (
     SweepSample,
     adhesion_coefficient,
     braking_rate,
+    lock_pressure_guess,
 )
 from vdlab.errors import ParameterError, UnknownNameError, WorkBudgetError
 
@@ -331,9 +332,11 @@ def ecu_stayed_out(run) -> bool:
     return not bool(np.any(run.valve_mode != BUILD))
 
 
-LOCKED_CUT_FRACTION = 0.8
-"""An envelope's ABS-off run stops at this fraction of v0 when every wheel is locked
-there; the rest of the stop is the locked slide's closed form (:func:`locked_slide`)."""
+LOCKED_CUT_FRACTIONS = (0.9, 0.8)
+"""An envelope's ABS-off run stops at the first of these fractions of v0 where every wheel
+is locked; the rest of the stop is the locked slide's closed form (:func:`locked_slide`).
+The first catches the usual lock within the pressure's rise (a light locked rig takes
+seconds to lose a fifth of its speed), the second a later one."""
 
 
 @dataclass(frozen=True)
@@ -414,21 +417,22 @@ def locked_slide(run) -> StopSummary | None:
 def abs_off_stop(rig: RigParameters) -> tuple[StopSummary, SweepSample]:
     """The ABS-off run of ``rig`` as an envelope needs it, and its pressure-sweep sample.
 
-    The run stops at :data:`LOCKED_CUT_FRACTION` of v0; if every wheel is locked there,
-    the stop is the locked slide's closed form (:func:`locked_slide`), else the run is
-    made again to the end. The sample's lock is that of the first part (a lock there is
-    inside R13's window).
+    The run stops at the first of :data:`LOCKED_CUT_FRACTIONS` of v0 where every wheel is
+    locked, the stop then the locked slide's closed form (:func:`locked_slide`); else the
+    run is made again to the end. The sample's lock is that of the first part (a lock
+    there is inside R13's window).
     """
     from vdlab.abs_bench.rig import run_parameters
 
     off = rig.replace(ecu__enabled=False)
-    cut = run_parameters(off, end_speed=LOCKED_CUT_FRACTION * rig.initial_speed)
-    if cut.vehicle_speed[-1] > LOCKED_CUT_FRACTION * rig.initial_speed:
-        # it ran to end_time: that is the whole run
-        return _summary(cut), SweepSample.of_run(cut)
-    slide = locked_slide(cut)
-    if slide is not None:
-        return slide, SweepSample(rig.pneumatics.control_pressure, True, None)
+    for fraction in LOCKED_CUT_FRACTIONS:
+        cut = run_parameters(off, end_speed=fraction * rig.initial_speed)
+        if cut.vehicle_speed[-1] > fraction * rig.initial_speed:
+            # it ran to end_time: that is the whole run
+            return _summary(cut), SweepSample.of_run(cut)
+        slide = locked_slide(cut)
+        if slide is not None:
+            return slide, SweepSample(rig.pneumatics.control_pressure, True, None)
     full = run_parameters(off)
     return _summary(full), SweepSample.of_run(full)
 
@@ -447,7 +451,7 @@ def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE
     - where the ECU stayed out (:func:`ecu_stayed_out`), the ECU-on run is the ABS-off
       run as well (no second run);
     - an ABS-off run that locks every wheel early is simulated only until
-      :data:`LOCKED_CUT_FRACTION` of v0, the locked slide after it in closed form
+      :data:`LOCKED_CUT_FRACTIONS` of v0, the locked slide after it in closed form
       (:func:`abs_off_stop`);
     - the ABS-off runs are constant-pressure runs, samples of the pressure sweep: they
       bracket the lock pressure, and the sweep bisects only between the two grid
@@ -472,7 +476,9 @@ def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE
             off, sample = abs_off_stop(rig)
         samples.append(sample)
         runs.append((rig, on, off))
-    k_peak = adhesion_coefficient(rigs[0], samples, pressure_tolerance)[0]
+    k_peak = adhesion_coefficient(
+        rigs[0], samples, pressure_tolerance, guess=lock_pressure_guess(rigs[0])
+    )[0]
     return [_fields(rig, on, off_metrics, k_peak) for rig, on, off_metrics in runs]
 
 

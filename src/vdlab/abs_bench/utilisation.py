@@ -167,6 +167,7 @@ def adhesion_coefficient(
     known=(),
     pressure_tolerance: float = PRESSURE_TOLERANCE,
     record: list | None = None,
+    guess: float | None = None,
 ) -> tuple[float, float | None, int]:
     """``k_M`` of the rig by the pressure sweep: ``(k_peak, lock pressure [Pa] or None,
     runs)``; see the module docstring.
@@ -185,6 +186,11 @@ def adhesion_coefficient(
         :data:`PRESSURE_TOLERANCE`).
     record : list, optional
         Receives a :class:`SweepSample` of each new run.
+    guess : float, optional
+        An estimate of the lock pressure [Pa] (:func:`lock_pressure_guess`): two runs
+        ``2 pressure_tolerance`` either side of it narrow the bracket first when they
+        confirm it (when they do not, they still narrow it). The result is bracketed by
+        runs either way; a good guess only saves runs.
     """
     top_pressure = rig.pneumatics.reservoir_pressure
     samples = list(known)
@@ -207,8 +213,17 @@ def adhesion_coefficient(
     below = [s for s in samples if not s.locks and s.pressure < high]
     low = max((s.pressure for s in below), default=0.0)
     best = max((s.rate for s in below if s.rate is not None), default=0.0)
+    probes = []
+    if guess is not None and low < guess < high and high - low > 4 * pressure_tolerance:
+        width = 2.0 * pressure_tolerance
+        probes = [min(max(guess + width, low), high), max(min(guess - width, high), low)]
     while high - low > pressure_tolerance:
         middle = 0.5 * (low + high)
+        while probes:
+            candidate = probes.pop()
+            if low < candidate < high:
+                middle = candidate
+                break
         run = _window_run(rig, middle)
         runs += 1
         if record is not None:
@@ -221,6 +236,33 @@ def adhesion_coefficient(
             if rate is not None:
                 best = max(best, rate)
     return best, low, runs
+
+
+def lock_pressure_guess(rig: RigParameters) -> float | None:
+    """The control pressure [Pa] at which a wheel of ``rig`` starts to lock, quasi-statically
+    (None for a ``.tir`` tyre): the lowest over the wheels of
+    ``p_push + (μ_peak F_z R + I a / R) / G``, the brake torque that holds the tyre at its
+    friction peak while the wheel slows with the drums at ``a = Σ μ_peak F_z / M``.
+
+    An estimate for :func:`adhesion_coefficient` to start from (within 0.5 % of the swept
+    lock pressure on the paper rig at 1000-5000 N: 0.3 kPa at 1000 N, 3 kPa at 5000 N);
+    never a result.
+    """
+    if rig.tyre is not None:
+        return None
+    from vdlab.abs_bench.layout import WHEEL_SIDES
+
+    sides = {"left": rig.friction_left or rig.friction, "right": rig.friction_right or rig.friction}
+    peaks = [sides[side].peak()[1] for side in WHEEL_SIDES]
+    wheels = rig.wheels
+    deceleration = sum(mu * w.vertical_load for mu, w in zip(peaks, wheels, strict=True)) / (
+        rig.equivalent_mass
+    )
+    return min(
+        w.pushout_pressure
+        + (mu * w.vertical_load * w.radius + w.inertia * deceleration / w.radius) / w.brake_gain
+        for mu, w in zip(peaks, wheels, strict=True)
+    )
 
 
 def adhesion_utilisation(rig: RigParameters, **changes) -> UtilisationResult:
@@ -276,5 +318,6 @@ __all__ = [
     "adhesion_coefficient",
     "adhesion_utilisation",
     "braking_rate",
+    "lock_pressure_guess",
     "surface_label",
 ]
