@@ -255,9 +255,15 @@ class ExperimentsView:
         # locks): shown in brackets
         quiet = [point is not None and not point["abs_off_locks"] for point in heat_map.points]
 
+        # where ABS off still turns at the run's end its distance is a lower bound
+        gain_text = [
+            f"≥{text}" if text and point is not None and point["stopping_time_off"] is None
+            else text
+            for text, point in zip(texts(gain, 1), heat_map.points, strict=True)
+        ]  # fmt: skip
         self.map_source.data = {
             "x": xs.ravel(), "y": ys.ravel(), "gain": gain.ravel(), "epsilon": epsilon.ravel(),
-            "d_off": d_off.ravel(), "d_on": d_on.ravel(), "gain_text": texts(gain, 1),
+            "d_off": d_off.ravel(), "d_on": d_on.ravel(), "gain_text": gain_text,
             "epsilon_text": texts(epsilon, 2, quiet),
         }  # fmt: skip
         width = _cell(heat_map.x_values)

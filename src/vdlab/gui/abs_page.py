@@ -112,13 +112,13 @@ class AbsPage(LabPage):
         side_options = {"same as above": SAME_SURFACE, **{name: name for name in SURFACE_NAMES}}
         self.surface_left = pn.widgets.Select(
             label="Left drums' surface", options=side_options,
-            value=state.values.get("surface_left", SAME_SURFACE), width=148,
+            value=state.values.get("surface_left", SAME_SURFACE), width=142,
             description="Wheels 1l, 2l, 3l (split μ); 'same as above' for both sides.",
             css_classes=["vdlab-surface-left"],
         )  # fmt: skip
         self.surface_right = pn.widgets.Select(
             label="Right drums' surface", options=side_options,
-            value=state.values.get("surface_right", SAME_SURFACE), width=148,
+            value=state.values.get("surface_right", SAME_SURFACE), width=142,
             description="Wheels 1r, 2r, 3r (split μ); 'same as above' for both sides.",
             css_classes=["vdlab-surface-right"],
         )  # fmt: skip

@@ -414,8 +414,8 @@ class AbsSession:
         rows = results_rows(self.runs[False].metrics, self.runs[True].metrics)
         forces = [self.runs[on].side_forces() for on in (False, True)]
         sides = [(name, "N", *(f"{f[key]:.0f}" for f in forces))
-                 for key, name in (("left", "Braking force, left drums (mean)"),
-                                   ("right", "Braking force, right drums (mean)"),
+                 for key, name in (("left", "Braking force, left (mean)"),
+                                   ("right", "Braking force, right (mean)"),
                                    ("difference", "Braking force, left − right"))]  # fmt: skip
         # after the stop's figures, before the per-wheel rows: the split-μ experiment's
         # result is read at a glance
