@@ -128,3 +128,19 @@ def test_the_report_says_what_was_run(page, small_map):
     assert "Adhesion utilisation (UNECE R13 Annex 13)" in titles
     rig_table = section.blocks[0][1]
     assert "ECU reference speed" in rig_table and "Left drums&#x27; surface" in rig_table
+
+
+def test_a_map_saved_while_filling_says_it_was_interrupted(page, small_map):
+    saved = page.state.to_saved()
+    saved["heat_map"]["groups_done"] = 1
+    restored = AbsSession()
+    restored.restore(saved)
+    assert not restored.heat_map.finished
+    assert "interrupted" in restored.heat_map.failed
+
+
+def test_the_heat_map_fields_take_the_rigs_ranges(page):
+    commit(page.fields["map_x_from"], 50)
+    assert "[100, 20000] N" in page.fields["map_x_from"].message
+    commit(page.fields["map_x_from"], 1000)
+    assert page.fields["map_x_from"].message == ""

@@ -22,11 +22,13 @@ from vdlab.gui.fields import FieldSpec, one_line
 from vdlab.units import PA_PER_BAR
 
 MAP_AXES = {
-    "vertical_load": ("Vertical load, all wheels", "N", 1.0, 0.0, 20000.0),
+    "vertical_load": ("Vertical load, all wheels", "N", 1.0, 100.0, 20000.0),
     "control_pressure_bar": ("Control pressure", "bar", PA_PER_BAR, 0.0, 10.0),
     "initial_speed": ("Initial speed v0", "m/s", 1.0, 0.0, 60.0),
 }
-"""Inputs the heat map may vary: key → (label, unit, SI per unit, low, high)."""
+"""Inputs the heat map may vary: key → (label, unit, SI per unit, low, high); the bounds
+are the rig's ranges (:mod:`vdlab.abs_bench.ranges`; the load capped as the page's load
+fields are, the initial speed above 0)."""
 
 CORE_AXES = {"vertical_load": "vertical_load", "control_pressure_bar": "control_pressure",
              "initial_speed": "initial_speed"}  # fmt: skip
@@ -53,7 +55,8 @@ def map_field_spec(key: str, axis: str) -> FieldSpec:
     end = "from" if key.endswith("_from") else "to"
     return FieldSpec(key, f"Heat map {side}: {label.lower()} {end}", unit,
                      f"The {'first' if end == 'from' else 'last'} value of the map's "
-                     f"{side} axis.", 1.0, low, high)  # fmt: skip
+                     f"{side} axis.", 1.0, low, high,
+                     low_inclusive=axis != "initial_speed")  # fmt: skip
 
 
 @dataclass
@@ -182,6 +185,9 @@ class HeatMap:
             return None
         if len(heat_map.points) != len(heat_map.x_values) * len(heat_map.y_values):
             return None
+        if not heat_map.finished and not heat_map.failed:
+            # saved while it was filling: nothing computes it after a reload
+            heat_map.failed = "interrupted before it was complete; compute it again"
         return heat_map
 
     def axis_title(self, side: str) -> str:
