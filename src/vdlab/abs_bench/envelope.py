@@ -25,9 +25,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from vdlab.abs_bench.conditions import apply_conditions
+from vdlab.abs_bench.envelope_runs import (
+    LOCKED_CUT_FRACTIONS,
+    StopSummary,
+    abs_off_stop,
+    ecu_stayed_out,
+    locked_slide,
+    stop_summary,
+)
 from vdlab.abs_bench.layout import MODULATOR_WHEEL_INDICES, WHEEL_LABELS
 from vdlab.abs_bench.parameters import RigParameters
-from vdlab.abs_bench.pneumatics import BUILD
 from vdlab.abs_bench.utilisation import (
     PRESSURE_TOLERANCE,
     SweepSample,
@@ -317,131 +324,6 @@ def _fields(rig, on, off_metrics, k_peak) -> dict:
     }
 
 
-def ecu_stayed_out(run) -> bool:
-    """Whether the ECU of ``run`` never held or released a chamber.
-
-    Then the run is the conventional brake's run too: the ECU acts on the rig only
-    through the modulator valves, and with every valve passing the relay pressure all
-    along the physics are those of ECU off. The recorded valve modes show every command
-    when a command lasts at least one recorded step (a command lasts a whole ECU cycle,
-    so when ``output_step <= ecu.cycle_time``).
-    """
-    p = run.parameters
-    if p.output_step > p.ecu.cycle_time:
-        return False
-    return not bool(np.any(run.valve_mode != BUILD))
-
-
-LOCKED_CUT_FRACTIONS = (0.9, 0.8)
-"""An envelope's ABS-off run stops at the first of these fractions of v0 where every wheel
-is locked; the rest of the stop is the locked slide's closed form (:func:`locked_slide`).
-The first catches the usual lock within the pressure's rise (a light locked rig takes
-seconds to lose a fifth of its speed), the second a later one."""
-
-
-@dataclass(frozen=True)
-class StopSummary:
-    """What an envelope needs of an ABS-off run: its stop and its first lock.
-
-    Attributes
-    ----------
-    stopping_time : float or None
-        [s] (None: the drums still turn at ``end_time``).
-    stopping_distance : float
-        [m], to the stop or to ``end_time``.
-    first_lock_time : float or None
-        [s] (None: no wheel locks).
-    slide_from : float or None
-        The drum speed [m/s] from which the stop was taken from the locked slide's closed
-        form (None: simulated to the end).
-    """
-
-    stopping_time: float | None
-    stopping_distance: float
-    first_lock_time: float | None
-    slide_from: float | None = None
-
-
-def locked_slide(run) -> StopSummary | None:
-    """The rest of the stop of a run that ended (``end_speed``) with every wheel locked,
-    in closed form; None if a wheel still turns (or the slip is regularised there).
-
-    With every wheel at ω = 0, a constant (or rising) chamber pressure keeps it there: the
-    brake holds any torque up to its capacity, which only grows, and each contact's force
-    is the friction at slip 1, F_i, constant while the drums turn faster than
-    ``slip_speed_floor``. The drums then obey ``M v̇ = -(ΣF_i + T_drag/R_d) - c v/R_d²``
-    (:mod:`vdlab.abs_bench.wheel_kernels`), solved exactly; with ``c = 0`` the
-    integrator's own steps are exact for it too. Below ``slip_speed_floor`` (0.05 m/s) the
-    simulation's slip of a locked wheel is ``v / v_floor`` < 1 and its friction differs:
-    the closed form keeps F_i there, which moves the stop by at most
-    ``(v_floor - stop_speed) / a`` (0.04 s at a deceleration a = 1 m/s²).
-    """
-    p = run.parameters
-    v_cut = float(run.vehicle_speed[-1])
-    if np.any(run.wheel_speed[-1] != 0.0) or not v_cut > max(p.slip_speed_floor, p.stop_speed):
-        return None
-    t_cut, d_cut = float(run.time[-1]), float(run.distance[-1])
-    a = (float(np.sum(run.longitudinal_force[-1])) + p.drag_torque / p.drum_radius) / (
-        p.equivalent_mass
-    )
-    b = p.drag_damping / (p.drum_radius**2 * p.equivalent_mass)
-    if not a > 0.0:
-        return None
-    if b > 0.0:
-        offset = a / b
-        span = math.log((v_cut + offset) / (p.stop_speed + offset)) / b
-
-        def travelled(tau):
-            return (v_cut + offset) * -math.expm1(-b * tau) / b - offset * tau
-    else:
-        span = (v_cut - p.stop_speed) / a
-
-        def travelled(tau):
-            return v_cut * tau - 0.5 * a * tau * tau
-
-    # below slip_speed_floor the closed form may be off by up to this much [s]: a stop so
-    # near the end of the run is left to the simulation (stopped within it or not)
-    doubt = (max(p.slip_speed_floor, p.stop_speed) - p.stop_speed) / a + p.time_step
-    if abs(t_cut + span - p.end_time) <= doubt:
-        return None
-    stopped = t_cut + span <= p.end_time
-    tau = span if stopped else p.end_time - t_cut
-    return StopSummary(
-        stopping_time=t_cut + span if stopped else None,
-        stopping_distance=d_cut + travelled(tau),
-        first_lock_time=run.metrics.first_lock_time,
-        slide_from=v_cut,
-    )
-
-
-def abs_off_stop(rig: RigParameters) -> tuple[StopSummary, SweepSample]:
-    """The ABS-off run of ``rig`` as an envelope needs it, and its pressure-sweep sample.
-
-    The run stops at the first of :data:`LOCKED_CUT_FRACTIONS` of v0 where every wheel is
-    locked, the stop then the locked slide's closed form (:func:`locked_slide`); else the
-    run is made again to the end. The sample's lock is that of the first part (a lock
-    there is inside R13's window).
-    """
-    from vdlab.abs_bench.rig import run_parameters
-
-    off = rig.replace(ecu__enabled=False)
-    for fraction in LOCKED_CUT_FRACTIONS:
-        cut = run_parameters(off, end_speed=fraction * rig.initial_speed)
-        if cut.vehicle_speed[-1] > fraction * rig.initial_speed:
-            # it ran to end_time: that is the whole run
-            return _summary(cut), SweepSample.of_run(cut)
-        slide = locked_slide(cut)
-        if slide is not None:
-            return slide, SweepSample(rig.pneumatics.control_pressure, True, None)
-    full = run_parameters(off)
-    return _summary(full), SweepSample.of_run(full)
-
-
-def _summary(run) -> StopSummary:
-    m = run.metrics
-    return StopSummary(m.stopping_time, m.stopping_distance, m.first_lock_time)
-
-
 def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE) -> list:
     """The fields of :class:`EnvelopePoint` (as :func:`evaluate_point`) for points that
     differ only in their control pressure, so that they share R13's pressure sweep.
@@ -471,7 +353,7 @@ def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE
     for rig in rigs:
         on = run_parameters(rig.replace(ecu__enabled=True))
         if ecu_stayed_out(on):
-            off, sample = _summary(on), SweepSample.of_run(on)
+            off, sample = stop_summary(on), SweepSample.of_run(on)
         else:
             off, sample = abs_off_stop(rig)
         samples.append(sample)
@@ -598,3 +480,21 @@ def _apply(rig, changes):
     if "vertical_load" in changes:
         rig = apply_conditions(rig, vertical_load=changes.pop("vertical_load"))
     return apply_conditions(rig, wheel_loads=loads, **changes)
+
+
+__all__ = [
+    "ENVELOPE_AXES",
+    "LOCKED_CUT_FRACTIONS",
+    "EnvelopePlan",
+    "EnvelopePoint",
+    "EnvelopeResult",
+    "StopSummary",
+    "abs_off_stop",
+    "ecu_stayed_out",
+    "envelope",
+    "evaluate_group",
+    "evaluate_point",
+    "locked_slide",
+    "longest_lock",
+    "plan_envelope",
+]
