@@ -25,9 +25,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from vdlab.abs_bench.conditions import apply_conditions
+from vdlab.abs_bench.envelope_runs import (
+    LOCKED_CUT_FRACTIONS,
+    StopSummary,
+    abs_off_stop,
+    ecu_stayed_out,
+    locked_slide,
+    stop_summary,
+)
 from vdlab.abs_bench.layout import MODULATOR_WHEEL_INDICES, WHEEL_LABELS
 from vdlab.abs_bench.parameters import RigParameters
-from vdlab.abs_bench.utilisation import adhesion_coefficient, braking_rate
+from vdlab.abs_bench.utilisation import (
+    PRESSURE_TOLERANCE,
+    SweepSample,
+    adhesion_coefficient,
+    braking_rate,
+    lock_pressure_guess,
+)
 from vdlab.errors import ParameterError, UnknownNameError, WorkBudgetError
 
 ENVELOPE_AXES = {
@@ -48,6 +62,9 @@ R13's 0.75 [7])."""
 
 LONGEST_LOCK = 0.1
 """The longest a wheel may stay locked above the ECU's cut-out speed [s]."""
+
+ENVELOPE_PRESSURE_TOLERANCE = PRESSURE_TOLERANCE
+"""Width [Pa] to which an envelope's pressure sweep brackets the lock pressure."""
 
 RELATIVE_TOLERANCE = 0.01
 """ABS on may stop this much later or farther than ABS off, as a fraction [-] (or one ECU
@@ -272,7 +289,12 @@ def _sweep_key(rig: RigParameters):
 def evaluate_point(rig: RigParameters, k_cache: dict | None = None) -> dict:
     """Run ``rig`` with the ECU on and off and measure ε; returns the fields of an
     :class:`EnvelopePoint` except ``x`` and ``y``. ``k_cache`` keeps the pressure sweeps
-    of conditions already seen (a dict, filled in)."""
+    of conditions already seen (a dict, filled in).
+
+    One point on its own, with R13's full pressure sweep (:data:`PRESSURE_TOLERANCE`);
+    :func:`evaluate_group` evaluates the points of a grid that share a sweep together,
+    several times faster.
+    """
     from vdlab.abs_bench.rig import run_parameters
 
     off = run_parameters(rig.replace(ecu__enabled=False))
@@ -281,15 +303,18 @@ def evaluate_point(rig: RigParameters, k_cache: dict | None = None) -> dict:
     cache = k_cache if k_cache is not None else {}
     if key not in cache:
         cache[key] = adhesion_coefficient(rig)[0]
-    k_peak = cache[key]
+    return _fields(rig, on, off.metrics, cache[key])
+
+
+def _fields(rig, on, off_metrics, k_peak) -> dict:
     z_abs = braking_rate(on)
     epsilon = None if z_abs is None or not k_peak > 0.0 else z_abs / k_peak
     return {
-        "stopping_time_off": off.metrics.stopping_time,
+        "stopping_time_off": off_metrics.stopping_time,
         "stopping_time_on": on.metrics.stopping_time,
-        "stopping_distance_off": off.metrics.stopping_distance,
+        "stopping_distance_off": off_metrics.stopping_distance,
         "stopping_distance_on": on.metrics.stopping_distance,
-        "abs_off_locks": off.metrics.first_lock_time is not None,
+        "abs_off_locks": off_metrics.first_lock_time is not None,
         "k_peak": k_peak if k_peak > 0.0 else None,
         "z_abs": z_abs,
         "epsilon": epsilon,
@@ -299,28 +324,86 @@ def evaluate_point(rig: RigParameters, k_cache: dict | None = None) -> dict:
     }
 
 
-def envelope(
-    rig: RigParameters,
-    x: tuple,
-    y: tuple | None = None,
-    progress=None,
-) -> EnvelopeResult:
-    """ABS on against ABS off over a grid of one or two inputs.
+def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE) -> list:
+    """The fields of :class:`EnvelopePoint` (as :func:`evaluate_point`) for points that
+    differ only in their control pressure, so that they share R13's pressure sweep.
 
-    Parameters
-    ----------
-    rig : RigParameters
-        The rig and every other condition.
-    x, y : (name, values)
-        An input of :data:`ENVELOPE_AXES` and its values (SI: m/s, Pa, N).
-    progress : callable, optional
-        Called with (points done, points in all) after each point.
+    Faster than one :func:`evaluate_point` each, with the same runs:
 
-    Raises
-    ------
-    WorkBudgetError
-        More than :data:`MAX_ENVELOPE_POINTS` points.
+    - where the ECU stayed out (:func:`ecu_stayed_out`), the ECU-on run is the ABS-off
+      run as well (no second run);
+    - an ABS-off run that locks every wheel early is simulated only until
+      :data:`LOCKED_CUT_FRACTIONS` of v0, the locked slide after it in closed form
+      (:func:`abs_off_stop`);
+    - the ABS-off runs are constant-pressure runs, samples of the pressure sweep: they
+      bracket the lock pressure, and the sweep bisects only between the two grid
+      pressures that bracket it, to ``pressure_tolerance`` (:data:`ENVELOPE_PRESSURE_TOLERANCE`).
     """
+    from vdlab.abs_bench.rig import run_parameters
+
+    rigs = list(rigs)
+    if not rigs:
+        return []
+    key = _sweep_key(rigs[0])
+    if any(_sweep_key(rig) != key for rig in rigs[1:]):
+        raise ParameterError("rigs: the points of a group may differ only in control_pressure",
+                             "rigs")  # fmt: skip
+    runs = []
+    samples = []
+    for rig in rigs:
+        on = run_parameters(rig.replace(ecu__enabled=True))
+        if ecu_stayed_out(on):
+            off, sample = stop_summary(on), SweepSample.of_run(on)
+        else:
+            off, sample = abs_off_stop(rig)
+        samples.append(sample)
+        runs.append((rig, on, off))
+    k_peak = adhesion_coefficient(
+        rigs[0], samples, pressure_tolerance, guess=lock_pressure_guess(rigs[0])
+    )[0]
+    return [_fields(rig, on, off_metrics, k_peak) for rig, on, off_metrics in runs]
+
+
+@dataclass(frozen=True)
+class EnvelopePlan:
+    """An envelope's grid before it is run: the axes, the rig of every point and the
+    groups of points that share a pressure sweep (:func:`plan_envelope`).
+
+    Attributes
+    ----------
+    x_name, x_values, y_name, y_values
+        As :class:`EnvelopeResult`.
+    rigs : tuple of RigParameters
+        Every point's rig, row-major (``y`` outer, ``x`` inner).
+    groups : tuple of tuple of int
+        Indices into ``rigs`` of the points evaluated together (:func:`evaluate_group`);
+        each is one unit of work, and they may run in parallel.
+    """
+
+    x_name: str
+    x_values: tuple
+    y_name: str | None
+    y_values: tuple
+    rigs: tuple
+    groups: tuple
+
+    @property
+    def coordinates(self) -> list:
+        """``(x, y)`` of every point, in the order of :attr:`rigs` (y NaN for one axis)."""
+        return [(x, y) for y in (self.y_values or (math.nan,)) for x in self.x_values]
+
+    def result(self, fields: list) -> EnvelopeResult:
+        """The result from every point's fields (in the order of :attr:`rigs`)."""
+        points = tuple(
+            EnvelopePoint(x=x, y=y, **point)
+            for (x, y), point in zip(self.coordinates, fields, strict=True)
+        )
+        return EnvelopeResult(self.x_name, self.x_values, self.y_name, self.y_values, points)
+
+
+def plan_envelope(rig: RigParameters, x: tuple, y: tuple | None = None) -> EnvelopePlan:
+    """The grid of :func:`envelope` (checked against :data:`MAX_ENVELOPE_POINTS`), with
+    its points grouped by pressure sweep."""
     x_name, x_values = x[0], _check_axis(*x)
     y_name, y_values = (None, ()) if y is None else (y[0], _check_axis(*y))
     if y_name is not None and y_name == x_name:
@@ -332,8 +415,7 @@ def envelope(
             "use fewer values (a larger STEP)",
             "x",
         )
-    cache: dict = {}
-    points = []
+    rigs = []
     for y_value in y_values or (math.nan,):
         for x_value in x_values:
             changes = _conditions(x_name, x_value)
@@ -343,12 +425,53 @@ def envelope(
                     changes["wheel_loads"] = {**changes["wheel_loads"], **extra["wheel_loads"]}
                 else:
                     changes.update(extra)
-            point_rig = _apply(rig, changes)
-            fields = evaluate_point(point_rig, cache)
-            points.append(EnvelopePoint(x=x_value, y=y_value, **fields))
-            if progress is not None:
-                progress(len(points), count)
-    return EnvelopeResult(x_name, x_values, y_name, y_values, tuple(points))
+            rigs.append(_apply(rig, changes))
+    groups: dict = {}
+    for index, point_rig in enumerate(rigs):
+        groups.setdefault(_sweep_key(point_rig), []).append(index)
+    return EnvelopePlan(x_name, x_values, y_name, y_values, tuple(rigs),
+                        tuple(tuple(group) for group in groups.values()))  # fmt: skip
+
+
+def envelope(
+    rig: RigParameters,
+    x: tuple,
+    y: tuple | None = None,
+    progress=None,
+    pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE,
+) -> EnvelopeResult:
+    """ABS on against ABS off over a grid of one or two inputs.
+
+    Parameters
+    ----------
+    rig : RigParameters
+        The rig and every other condition.
+    x, y : (name, values)
+        An input of :data:`ENVELOPE_AXES` and its values (SI: m/s, Pa, N).
+    progress : callable, optional
+        Called with (points done, points in all) after each group of points
+        (:func:`evaluate_group`).
+    pressure_tolerance : float
+        Width [Pa] to which R13's pressure sweep brackets the lock pressure (default
+        :data:`ENVELOPE_PRESSURE_TOLERANCE`).
+
+    Raises
+    ------
+    WorkBudgetError
+        More than :data:`MAX_ENVELOPE_POINTS` points.
+    """
+    plan = plan_envelope(rig, x, y)
+    fields: list = [None] * len(plan.rigs)
+    done = 0
+    for group in plan.groups:
+        for index, point in zip(
+            group, evaluate_group([plan.rigs[i] for i in group], pressure_tolerance), strict=True
+        ):
+            fields[index] = point
+        done += len(group)
+        if progress is not None:
+            progress(done, len(plan.rigs))
+    return plan.result(fields)
 
 
 def _apply(rig, changes):
@@ -357,3 +480,21 @@ def _apply(rig, changes):
     if "vertical_load" in changes:
         rig = apply_conditions(rig, vertical_load=changes.pop("vertical_load"))
     return apply_conditions(rig, wheel_loads=loads, **changes)
+
+
+__all__ = [
+    "ENVELOPE_AXES",
+    "LOCKED_CUT_FRACTIONS",
+    "EnvelopePlan",
+    "EnvelopePoint",
+    "EnvelopeResult",
+    "StopSummary",
+    "abs_off_stop",
+    "ecu_stayed_out",
+    "envelope",
+    "evaluate_group",
+    "evaluate_point",
+    "locked_slide",
+    "longest_lock",
+    "plan_envelope",
+]

@@ -60,6 +60,8 @@ class UtilisationResult:
         reservoir pressure locks no wheel: then ``k_peak`` is the rate at that pressure).
     runs : int
         Number of constant-pressure runs of the sweep.
+    sweep : tuple of SweepSample
+        The sweep's constant-pressure runs, in the order they were made.
     """
 
     k_peak: float
@@ -68,9 +70,11 @@ class UtilisationResult:
     surface: str
     lock_pressure: float | None
     runs: int
+    sweep: tuple = ()
 
     def to_json_dict(self) -> dict:
-        """``{"k_peak", "z_abs", "epsilon", "surface", "lock_pressure", "runs"}``."""
+        """``{"k_peak", "z_abs", "epsilon", "surface", "lock_pressure", "runs", "sweep"}``
+        (``sweep``: ``{"pressure", "locks", "rate"}`` per run)."""
         return {
             "k_peak": self.k_peak,
             "z_abs": self.z_abs,
@@ -78,6 +82,9 @@ class UtilisationResult:
             "surface": self.surface,
             "lock_pressure": self.lock_pressure,
             "runs": self.runs,
+            "sweep": [
+                {"pressure": s.pressure, "locks": s.locks, "rate": s.rate} for s in self.sweep
+            ],
         }
 
     def __repr__(self) -> str:
@@ -121,6 +128,32 @@ def _locks_in_window(run) -> bool:
     return bool(np.any(run.slip[moving] >= p.lock_slip))
 
 
+@dataclass(frozen=True)
+class SweepSample:
+    """One constant-pressure run of the pressure sweep, ECU off (or ECU on where it never
+    acted: then the run is the same).
+
+    Attributes
+    ----------
+    pressure : float
+        Control pressure [Pa] (at or above the reservoir pressure: a full application).
+    locks : bool
+        Whether a wheel locks while the drums turn faster than 0.4 v0.
+    rate : float or None
+        The braking rate over R13's window [-] (None: the drums never reach 0.4 v0).
+    """
+
+    pressure: float
+    locks: bool
+    rate: float | None
+
+    @classmethod
+    def of_run(cls, run) -> SweepSample:
+        """The sample of a finished run (its control pressure, lock and rate)."""
+        return cls(run.parameters.pneumatics.control_pressure, _locks_in_window(run),
+                   braking_rate(run))  # fmt: skip
+
+
 def _window_run(rig: RigParameters, pressure: float):
     from vdlab.abs_bench.rig import run_parameters
 
@@ -129,21 +162,72 @@ def _window_run(rig: RigParameters, pressure: float):
     return run_parameters(trial, end_speed=0.999 * WINDOW_END * rig.initial_speed)
 
 
-def adhesion_coefficient(rig: RigParameters) -> tuple[float, float | None, int]:
+def adhesion_coefficient(
+    rig: RigParameters,
+    known=(),
+    pressure_tolerance: float = PRESSURE_TOLERANCE,
+    record: list | None = None,
+    guess: float | None = None,
+) -> tuple[float, float | None, int]:
     """``k_M`` of the rig by the pressure sweep: ``(k_peak, lock pressure [Pa] or None,
-    runs)``; see the module docstring."""
-    high = rig.pneumatics.reservoir_pressure
-    best = 0.0
-    runs = 1
-    top = _window_run(rig, high)
-    if not _locks_in_window(top):
-        rate = braking_rate(top)
-        return (rate if rate is not None else 0.0), None, runs
-    low = 0.0
-    while high - low > PRESSURE_TOLERANCE:
+    runs)``; see the module docstring.
+
+    Parameters
+    ----------
+    rig : RigParameters
+        The rig; its control pressure and ECU do not matter.
+    known : iterable of SweepSample
+        Constant-pressure runs of the same rig already made (an envelope's ABS-off runs):
+        they bracket the lock pressure, so that the bisection starts between the highest
+        known pressure without a lock and the lowest with one. ``runs`` counts only the
+        new runs.
+    pressure_tolerance : float
+        Width [Pa] to which the lock pressure is bracketed (default
+        :data:`PRESSURE_TOLERANCE`).
+    record : list, optional
+        Receives a :class:`SweepSample` of each new run.
+    guess : float, optional
+        An estimate of the lock pressure [Pa] (:func:`lock_pressure_guess`): two runs
+        ``2 pressure_tolerance`` either side of it narrow the bracket first when they
+        confirm it (when they do not, they still narrow it). The result is bracketed by
+        runs either way; a good guess only saves runs.
+    """
+    top_pressure = rig.pneumatics.reservoir_pressure
+    samples = list(known)
+    runs = 0
+    # the relay valve cannot deliver more than the reservoir holds: any pressure at or
+    # above it is the same full application
+    tops = [s for s in samples if s.pressure >= top_pressure]
+    if not any(s.locks for s in samples):
+        if tops:
+            top = tops[0]
+        else:
+            top = SweepSample.of_run(_window_run(rig, top_pressure))
+            runs += 1
+            if record is not None:
+                record.append(top)
+        if not top.locks:
+            return (top.rate if top.rate is not None else 0.0), None, runs
+        samples.append(SweepSample(top_pressure, True, top.rate))
+    high = min(min(s.pressure for s in samples if s.locks), top_pressure)
+    below = [s for s in samples if not s.locks and s.pressure < high]
+    low = max((s.pressure for s in below), default=0.0)
+    best = max((s.rate for s in below if s.rate is not None), default=0.0)
+    probes = []
+    if guess is not None and low < guess < high and high - low > 4 * pressure_tolerance:
+        width = 2.0 * pressure_tolerance
+        probes = [min(max(guess + width, low), high), max(min(guess - width, high), low)]
+    while high - low > pressure_tolerance:
         middle = 0.5 * (low + high)
+        while probes:
+            candidate = probes.pop()
+            if low < candidate < high:
+                middle = candidate
+                break
         run = _window_run(rig, middle)
         runs += 1
+        if record is not None:
+            record.append(SweepSample.of_run(run))
         if _locks_in_window(run):
             high = middle
         else:
@@ -152,6 +236,33 @@ def adhesion_coefficient(rig: RigParameters) -> tuple[float, float | None, int]:
             if rate is not None:
                 best = max(best, rate)
     return best, low, runs
+
+
+def lock_pressure_guess(rig: RigParameters) -> float | None:
+    """The control pressure [Pa] at which a wheel of ``rig`` starts to lock, quasi-statically
+    (None for a ``.tir`` tyre): the lowest over the wheels of
+    ``p_push + (μ_peak F_z R + I a / R) / G``, the brake torque that holds the tyre at its
+    friction peak while the wheel slows with the drums at ``a = Σ μ_peak F_z / M``.
+
+    An estimate for :func:`adhesion_coefficient` to start from (within 0.5 % of the swept
+    lock pressure on the paper rig at 1000-5000 N: 0.3 kPa at 1000 N, 3 kPa at 5000 N);
+    never a result.
+    """
+    if rig.tyre is not None:
+        return None
+    from vdlab.abs_bench.layout import WHEEL_SIDES
+
+    sides = {"left": rig.friction_left or rig.friction, "right": rig.friction_right or rig.friction}
+    peaks = [sides[side].peak()[1] for side in WHEEL_SIDES]
+    wheels = rig.wheels
+    deceleration = sum(mu * w.vertical_load for mu, w in zip(peaks, wheels, strict=True)) / (
+        rig.equivalent_mass
+    )
+    return min(
+        w.pushout_pressure
+        + (mu * w.vertical_load * w.radius + w.inertia * deceleration / w.radius) / w.brake_gain
+        for mu, w in zip(peaks, wheels, strict=True)
+    )
 
 
 def adhesion_utilisation(rig: RigParameters, **changes) -> UtilisationResult:
@@ -174,7 +285,8 @@ def adhesion_utilisation(rig: RigParameters, **changes) -> UtilisationResult:
 
     if changes:
         rig = rig.replace(**changes)
-    k_peak, lock_pressure, runs = adhesion_coefficient(rig)
+    sweep: list = []
+    k_peak, lock_pressure, runs = adhesion_coefficient(rig, record=sweep)
     abs_run = run_parameters(
         rig.replace(ecu__enabled=True),
         end_speed=0.999 * WINDOW_END * rig.initial_speed,
@@ -195,14 +307,17 @@ def adhesion_utilisation(rig: RigParameters, **changes) -> UtilisationResult:
         surface=surface_label(rig),
         lock_pressure=None if lock_pressure is None else float(lock_pressure),
         runs=runs + 1,
+        sweep=tuple(sweep),
     )
 
 
 __all__ = [
     "R13_MINIMUM_EPSILON",
+    "SweepSample",
     "UtilisationResult",
     "adhesion_coefficient",
     "adhesion_utilisation",
     "braking_rate",
+    "lock_pressure_guess",
     "surface_label",
 ]
