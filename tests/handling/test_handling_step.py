@@ -9,7 +9,7 @@ from handling_references import state_space
 from scipy.linalg import expm
 from scipy.optimize import brentq
 
-from vdlab.errors import VdlabInputError
+from vdlab.errors import ParameterError, VdlabInputError
 from vdlab.handling import step_response
 
 
@@ -105,3 +105,11 @@ def test_bad_input(car, arguments, parameter):
     with pytest.raises(VdlabInputError) as raised:
         step_response(car, **values)
     assert raised.value.parameter == parameter
+
+
+def test_a_ramp_shorter_than_a_steer_table_allows_is_refused_by_its_name(car):
+    # the ramp is a two-instant steer table, whose instants are at least 1 µs apart
+    with pytest.raises(ParameterError, match=r"^ramp_time = 1e-300 s is not allowed; give 0"):
+        step_response(car, 20.0, math.radians(1.0), model="linear", ramp_time=1e-300)
+    shortest = step_response(car, 20.0, math.radians(1.0), model="linear", ramp_time=1e-6)
+    assert shortest.reference_time == pytest.approx(0.5e-6)

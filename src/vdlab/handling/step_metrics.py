@@ -22,6 +22,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vdlab.cornering import StepSteer, TableSteer, simulate
+from vdlab.cornering.ranges import TABLE_SPACING
+from vdlab.errors import ParameterError
 from vdlab.handling import ranges
 from vdlab.handling.harmonics import settling_time
 from vdlab.handling.linear_response import linear_model
@@ -244,6 +246,13 @@ def step_response(
     require_choice("model", model, STEP_MODELS)
     vehicle, tyre = resolve_tyre(vehicle, tyre)
     ramp_time = ranges.STEP_RAMP_TIME.check(ramp_time)
+    if 0.0 < ramp_time < TABLE_SPACING.low:  # the ramp is a steer table of two instants
+        raise ParameterError(
+            f"ramp_time = {ramp_time:g} s is not allowed; give 0 (an ideal step) or at "
+            f"least {TABLE_SPACING.low:g} s",
+            "ramp_time",
+            ramp_time,
+        )
     sample_time = ranges.STEP_SAMPLE_TIME.check(sample_time)
     linear = linear_model(vehicle, speed)
     warnings = []
