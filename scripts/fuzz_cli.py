@@ -116,6 +116,8 @@ BASE_ARGS = {
     "tyre curves": ["tyre.tir"],
     "tyre info": ["tyre.tir"],
     "abs envelope": ["--x", "vertical-load=2000:4000:2000"],
+    "batch": ["batch.csv"],
+    "report": ["session.json", "--out", "report.html"],
     "gui": ["--no-browser", "--port", "0"],
 }
 """Arguments a sub-command needs to run at all (its positional files)."""
@@ -406,6 +408,8 @@ def make_fixtures(folder: Path) -> None:
         "time,vehicle_speed\n"
         + "".join(f"{0.1 * i:.1f},{max(0.0, 20 - 4 * i):.1f}\n" for i in range(8))
     )
+    (folder / "batch.csv").write_text("lab,speed,end-time\ncornering,20,1\ncornering,25,1\n")
+    _write_session_file(folder / "session.json")
     (folder / "folder").mkdir(exist_ok=True)
     (folder / "empty.txt").write_bytes(b"")
     (folder / "binary.bin").write_bytes(bytes(range(256)) * 64)
@@ -426,6 +430,17 @@ def make_fixtures(folder: Path) -> None:
         if (folder / name).exists():
             _write_broken_variants(folder, name)
     _write_broken_variants(folder, "abs-rig.toml")
+
+
+def _write_session_file(path: Path) -> None:
+    """A saved web-app session of one cornering run (what ``vdlab report FILE`` reads)."""
+    from vdlab.gui.cornering_state import CorneringSession
+    from vdlab.gui.store import session_file_text
+
+    session = CorneringSession(burst_seconds=0)
+    session.set_value("end_time", "1")
+    session.calculate()
+    path.write_text(session_file_text({"cornering": session.to_saved()}), encoding="utf-8")
 
 
 def _is_number(text: str) -> bool:
