@@ -60,6 +60,7 @@ def sweep(
     save_runs=None,
     cache=None,
     progress=False,
+    batched=True,
 ):
     """Run many experiments of one lab and return one tidy table.
 
@@ -88,6 +89,10 @@ def sweep(
         sweep resumes where it stopped.
     progress : bool
         A progress bar on standard error when it is a terminal.
+    batched : bool
+        Run cornering rows that share a step or sine steer, the Dugoff tyre and the output
+        grid together in the batched kernel (:mod:`vdlab.cornering.batch_run`; default);
+        False runs every row exactly as its command does (``docs/batch.md``).
 
     Returns
     -------
@@ -121,7 +126,7 @@ def sweep(
     if subcommand is not None:
         batch = _with_subcommand(batch, str(subcommand))
     settings = RunSettings(default_lab=lab, save_runs=_folder(save_runs),
-                           cache=_folder(cache, "cache"))  # fmt: skip
+                           batched=bool(batched), cache=_folder(cache, "cache"))  # fmt: skip
     return run_batch(batch, settings, workers=workers, scheduler=scheduler,
                      progress=progress)  # fmt: skip
 
@@ -177,7 +182,7 @@ def run_batch_file(path, output=None, *, lab=None, format=None, **options):  # n
     """Run a batch file (CSV or TOML, :mod:`vdlab.batch.rows`) and return its table;
     with ``output``, also write it there (``.csv``, ``.jsonl``, ``.parquet``, by the
     suffix or ``format``). ``options`` as :func:`sweep` (``workers``, ``scheduler``,
-    ``save_runs``, ``cache``, ``progress``)."""
+    ``save_runs``, ``cache``, ``progress``, ``batched``)."""
     from vdlab.batch.adapters import adapter_of
     from vdlab.batch.rows import read_batch_file
     from vdlab.batch.table import output_format, write_table
@@ -198,6 +203,7 @@ def run_batch_file(path, output=None, *, lab=None, format=None, **options):  # n
         default_lab=lab,
         save_runs=_folder(options.pop("save_runs", None)),
         cache=_folder(options.pop("cache", None), "cache"),
+        batched=bool(options.pop("batched", True)),
     )
     frame = run_batch(batch, settings, **options)
     if output is not None:

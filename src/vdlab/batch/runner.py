@@ -24,9 +24,10 @@ from vdlab.batch.rows import LAB_COLUMN, RESERVED_COLUMNS, SUBCOMMAND_COLUMNS
 from vdlab.batch.table import ERROR_COLUMN, flatten
 from vdlab.errors import ParameterError, VdlabInputError
 
-GROUP_LANES = 256
-"""Most rows of one batched group (the lanes of one kernel call) [-]: 256 vehicles' stage
-arrays (16 stages x 7 states x 8 B each) stay within the 1-2 MB of a core's L2 cache."""
+GROUP_LANES = 128
+"""Most rows of one batched group (the lanes of one kernel call) [-]: the kernel's work
+rows for 128 vehicles stay in a core's L1 data cache
+(:data:`vdlab.cornering.batch_run.LANES`)."""
 
 MIN_GROUP = 8
 """Fewest rows sharing a steer input and a time grid that run as a batched group; fewer
@@ -195,21 +196,40 @@ def run_row(row, settings: RunSettings, total: int = 0) -> dict:
 def _run_group(rows_by_index, unit, settings) -> list:
     rows = [rows_by_index[index] for index in unit.indices]
     prepared = [prepare(row, settings) for row in rows]  # planned: every row reads
+    records = {}
+    keys = {}
+    if settings.cache is not None:  # rows run before are read, as single rows are
+        from vdlab.batch.cache import cached_record, run_key
+
+        for row, (_, options, arguments, _) in zip(rows, prepared, strict=True):
+            keys[row.index] = run_key(options.words, arguments)
+            record = cached_record(settings.cache, keys[row.index])
+            if record is not None:
+                records[row.index] = record
+    pending = [(row, entry) for row, entry in zip(rows, prepared, strict=True)
+               if row.index not in records]  # fmt: skip
     adapter = prepared[0][0]
     try:
-        outcomes = adapter.run_group([arguments for _, _, arguments, _ in prepared])
+        outcomes = adapter.run_group([arguments for _, (_, _, arguments, _) in pending])
     except Exception:  # noqa: BLE001 - the group's rows then run one by one
-        return [(row.index, run_row(row, settings)) for row in rows]
-    records = []
-    for row, (_, options, arguments, lab), outcome in zip(rows, prepared, outcomes, strict=True):
+        outcomes = None
+    for position, (row, (_, options, arguments, lab)) in enumerate(pending):
+        if outcomes is None:
+            records[row.index] = run_row(row, settings)
+            continue
+        outcome = outcomes[position]
         if isinstance(outcome, VdlabInputError):
             record = {LAB_COLUMN: lab, ERROR_COLUMN: _run_message(row, outcome, options, arguments)}
         elif isinstance(outcome, Exception):
             record = {LAB_COLUMN: lab, ERROR_COLUMN: _internal_message(row, outcome)}
         else:
             record = _record(outcome.json, lab)
-        records.append((row.index, record))
-    return records
+            if settings.cache is not None:
+                from vdlab.batch.cache import keep_record
+
+                keep_record(settings.cache, keys[row.index], record)
+        records[row.index] = record
+    return [(row.index, records[row.index]) for row in rows]
 
 
 def _record(data: dict, lab: str) -> dict:

@@ -77,6 +77,10 @@ def add_parser(subparsers) -> None:
                         help="keep each finished run in DIR and read a run made before from "
                         "it instead of running it again: an interrupted or extended batch "
                         "resumes (created if missing)")  # fmt: skip
+    parser.add_argument("--single-runs", action="store_true",
+                        help="run every cornering row as vdlab cornering does, also rows the "
+                        "batched kernel could run together (a step or sine steer, the Dugoff "
+                        "tyre, one output grid: docs/batch.md)")  # fmt: skip
     where = parser.add_argument_group("where the runs run (default: this process)")
     engine = where.add_mutually_exclusive_group()
     engine.add_argument("--workers", type=_positive_integer, default=None, metavar="N",
@@ -125,6 +129,7 @@ def run_command(arguments) -> int:
         save_runs=arguments.save_runs,
         cache=arguments.cache,
         progress=not arguments.quiet,
+        batched=not arguments.single_runs,
     )
     seconds = time.perf_counter() - start
     errors = [message for message in frame[ERROR_COLUMN] if isinstance(message, str)]

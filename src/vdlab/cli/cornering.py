@@ -283,6 +283,12 @@ def models_of(arguments) -> tuple:
     return ranges.CORNERING_MODELS if arguments.model == "both" else (arguments.model,)
 
 
+def tyre_of(arguments):
+    """The tyre of the non-linear model: ``--tyre-file`` if given, else ``--tyre``."""
+    tyre_file = getattr(arguments, "tyre_file", None)
+    return arguments.tyre if tyre_file is None else tyre_file
+
+
 def report_from_arguments(arguments, progress=None):
     """The :class:`~vdlab.cornering.CorneringReport` of the experiment the options describe,
     as ``vdlab cornering`` computes it (``vdlab batch`` runs its rows through it)."""
@@ -295,7 +301,7 @@ def report_from_arguments(arguments, progress=None):
         arguments.end_time,
         sample_time=arguments.sample_time,
         models=models_of(arguments),
-        tyre=arguments.tyre,
+        tyre=tyre_of(arguments),
         progress=progress,
     )
 
@@ -324,7 +330,7 @@ def run_command(arguments) -> int:
             arguments.end_time,
             sample_time=arguments.sample_time,
             models=models,
-            tyre=arguments.tyre if arguments.tyre_file is None else arguments.tyre_file,
+            tyre=tyre_of(arguments),
             progress=progress,
         )
     finally:

@@ -265,6 +265,7 @@ def run_cornering(
     tyre="dugoff",
     validity_limit_g=VALIDITY_LIMIT_G,
     progress=None,
+    runs=None,
 ) -> CorneringReport:
     """Run the chosen models on the same experiment and compute the feedback field.
 
@@ -285,6 +286,9 @@ def run_cornering(
         Lateral acceleration [g] above which a run is marked not valid (Segel's 0.4 g).
     progress : callable, optional
         ``progress(model, t)`` during long runs (``t`` the instant reached [s]).
+    runs : dict, optional
+        ``{model: CorneringResult}`` already computed for this experiment (a batch's
+        batched kernel, :mod:`vdlab.cornering.batch_run`); the other models are simulated.
 
     Returns
     -------
@@ -310,8 +314,12 @@ def run_cornering(
     tyres = axle_tyres(vehicle, tyre)
     vehicle = tyres.vehicle  # the stiffnesses both models and the metrics use
     metrics = handling_metrics(vehicle, speed)
+    computed = dict(runs or {})
     runs = {}
     for model in models:
+        if model in computed:
+            runs[model] = computed[model]
+            continue
         report_progress = None if progress is None else (lambda t, m=model: progress(m, t))
         runs[model] = simulate(
             vehicle, steer, speed, end_time, sample_time, model=model, tyre=tyres,
