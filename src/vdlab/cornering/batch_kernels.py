@@ -40,16 +40,16 @@ and cosine; a sine's amplitude [rad] (tangent and cosine unused)."""
 
 PARAMETER_ROWS = 13
 
-(VY, YAW_RATE, HEADING, X_POSITION, Y_POSITION, PEAK, LARGEST, COS_PSI, SIN_PSI, STAGE_VY,
- STAGE_R, STAGE_TURN, SUM_VY, SUM_R, SUM_PSI, SUM_X, SUM_Y, K_VY, K_R, TAN_NOW, COS_NOW,
- TAN_MID, COS_MID, TAN_END, COS_END) = range(25)  # fmt: skip
+(VY, YAW_RATE, HEADING, X_POSITION, Y_POSITION, PEAK, LARGEST, LARGEST_YAW_RATE, COS_PSI,
+ SIN_PSI, STAGE_VY, STAGE_R, STAGE_TURN, SUM_VY, SUM_R, SUM_PSI, SUM_X, SUM_Y, K_VY, K_R,
+ TAN_NOW, COS_NOW, TAN_MID, COS_MID, TAN_END, COS_END) = range(26)  # fmt: skip
 """Rows of the ``(WORK_ROWS, N)`` work array: the state ``V_y, r, psi, X, Y`` [m/s, rad/s,
-rad, m, m], ``max |a_y|`` [m/s^2], ``max(|V_y|, |r|)``, ``cos(psi_n)``, ``sin(psi_n)``,
+rad, m, m], ``max |a_y|`` [m/s^2], ``max(|V_y|, |r|)``, ``max |r|``, ``cos(psi_n)``, ``sin(psi_n)``,
 the stage state and heading increment, the Runge-Kutta sums, a stage's rates, and the steer's tangent and
 cosine at the step's start, middle and end. Each loop over the vehicles stores at most
 six rows: LLVM vectorises a loop only within a limit of run-time overlap checks."""
 
-WORK_ROWS = 25
+WORK_ROWS = 26
 
 EXACT_TRIG_EVERY = 64
 """Steps between exact recomputations of ``cos(psi)``, ``sin(psi)`` [-]."""
@@ -173,13 +173,14 @@ def _finish_step(p, w, sixth):
 
 @njit(cache=True, inline="always")
 def _track(p, w, record):
-    """``max |a_y|`` (the first stage's, in ``K_R``, at an output sample: ``record`` 1)
-    and ``max(|V_y|, |r|)`` of the step's start."""
+    """``max |a_y|`` (the first stage's, in ``K_R``, at an output sample: ``record`` 1),
+    ``max(|V_y|, |r|)`` and ``max |r|`` of the step's start."""
     for i in range(p.shape[1]):
         peak, largest, lateral = w[PEAK, i], w[LARGEST, i], w[K_R, i]
-        vy, r = w[VY, i], w[YAW_RATE, i]
+        vy, r, largest_r = w[VY, i], w[YAW_RATE, i], w[LARGEST_YAW_RATE, i]
         w[PEAK, i] = max(peak, record * abs(lateral))
         w[LARGEST, i] = max(largest, max(abs(vy), abs(r)))
+        w[LARGEST_YAW_RATE, i] = max(largest_r, abs(r))
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -203,8 +204,8 @@ def integrate_many(p, steer_kind, omega, sample_time, samples, substeps, w):
     w : (WORK_ROWS, N) float array
         Work rows (:func:`new_work`); on return, rows :data:`VY` ... :data:`Y_POSITION`
         hold the state at the last sample, :data:`PEAK` ``max |a_y|`` over the samples
-        [m/s^2] and :data:`LARGEST` ``max(|V_y|, |r|)`` over the steps (NaN if a state
-        was NaN).
+        [m/s^2], :data:`LARGEST` ``max(|V_y|, |r|)`` and :data:`LARGEST_YAW_RATE`
+        ``max |r|`` over the steps (NaN if a state was NaN).
     """
     n = p.shape[1]
     h = sample_time / substeps

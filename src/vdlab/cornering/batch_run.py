@@ -35,7 +35,7 @@ from vdlab.integrate import sample_times
 from vdlab.integrate.sampling import GRID_TOLERANCE
 
 LANES = 128
-"""Vehicles per kernel call [-]: the 25 work rows x 128 x 8 B = 25 kB stay in a core's L1
+"""Vehicles per kernel call [-]: the 26 work rows x 128 x 8 B = 25 kB stay in a core's L1
 data cache (256 lanes measured 35 % slower here)."""
 
 STEP_EIGENVALUE_PRODUCT = 0.05
@@ -150,7 +150,7 @@ def _run_lanes(steers, speeds, tyres, kind, times, sample_time, substeps) -> lis
             np.all(np.isfinite(state))
             and math.isfinite(peak)
             and largest < DIVERGENCE_LIMIT
-            and largest * h <= MAX_HEADING_INCREMENT
+            and float(work[bk.LARGEST_YAW_RATE, i]) * h <= MAX_HEADING_INCREMENT
         )
         if not covered:
             results.append(None)
