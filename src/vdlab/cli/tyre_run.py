@@ -263,7 +263,34 @@ def sweep_from_arguments(arguments):
 
 def sweep_json_dict(sweep) -> dict:
     """What ``vdlab tyre sweep --json`` prints: ``{"rows": [one dict per row]}``."""
-    return {"rows": sweep.to_dataframe().to_dict(orient="records")}
+    from vdlab.tyre_table.table import SWEEP_COLUMNS
+
+    values = [sweep.columns[name].tolist() for name in SWEEP_COLUMNS]  # Python scalars
+    return {
+        "rows": [dict(zip(SWEEP_COLUMNS, row, strict=True)) for row in zip(*values, strict=True)]
+    }
+
+
+def sweep_text(sweep) -> str:
+    """The whole sweep as an aligned text table (``%.6g``), one line per row: what
+    ``vdlab tyre sweep`` prints without an output file (no pandas: the command starts
+    faster)."""
+    from vdlab.tyre_table.table import SWEEP_COLUMNS
+
+    def cell(value) -> str:
+        if isinstance(value, str):
+            return value
+        return "NaN" if math.isnan(value) else f"{value:.6g}"
+
+    columns = [[name, *(cell(value) for value in sweep.columns[name].tolist())]
+               for name in SWEEP_COLUMNS]  # fmt: skip
+    widths = [max(len(text) for text in column) for column in columns]
+    left = [name == "model" for name in SWEEP_COLUMNS]  # names read best left-aligned
+    return "\n".join(
+        " ".join(text.ljust(width) if flush_left else text.rjust(width)
+                 for text, width, flush_left in zip(line, widths, left, strict=True))
+        for line in zip(*columns, strict=True)
+    )  # fmt: skip
 
 
 def sweep_command(arguments) -> int:
@@ -272,17 +299,11 @@ def sweep_command(arguments) -> int:
     sweep, counts = sweep_from_arguments(arguments)
     outputs.table("csv", sweep)
     outputs.figure(sweep)
-    frame = sweep.to_dataframe()
     if outputs.json(sweep_json_dict(sweep)):
         return 0
-    summary = sweep_summary(sweep, *counts)
     if outputs.quiet or outputs.stdout_taken:
         return 0
-    import pandas as pd
-
-    with pd.option_context("display.max_rows", None, "display.width", 200):
-        full = frame.to_string(index=False, float_format=lambda v: f"{v:.6g}")
-    outputs.text(summary, full)
+    outputs.text(sweep_summary(sweep, *counts), sweep_text(sweep))
     return 0
 
 
