@@ -125,3 +125,19 @@ def test_rows_the_kernel_does_not_cover_run_alone_and_equal_their_command(
     monkeypatch.setattr(batch_run, "MAX_HEADING_INCREMENT", 0.0)  # no run qualifies
     table = sweep("cornering", rows)
     assert table.equals(single_table)
+
+
+def test_the_batch_command_groups_rows_unless_told_single_runs(tmp_path):
+    import pandas as pd
+
+    from vdlab.cli.main import main
+
+    source = tmp_path / "rows.csv"
+    source.write_text("speed,steer-deg,end-time\n"
+                      + "".join(f"{12 + 2 * i},1.5,0.5\n" for i in range(8)))  # fmt: skip
+    for flags, batched in (([], True), (["--single-runs"], False)):
+        output = tmp_path / f"out{len(flags)}.csv"
+        assert main(["batch", str(source), "--lab", "cornering", "--output", str(output),
+                     "--quiet", *flags]) == 0  # fmt: skip
+        messages = pd.read_csv(output)["runs.nonlinear.message"]
+        assert messages.str.contains("batched").all() == batched
