@@ -57,6 +57,7 @@ def main() -> None:
                         "model, which the kernel does not batch)")  # fmt: skip
     parser.add_argument("--skip-single", action="store_true",
                         help="only the batched kernel (single runs take longest)")  # fmt: skip
+    parser.add_argument("--skip-batched", action="store_true", help="only single runs")
     options = parser.parse_args()
 
     import pandas as pd
@@ -77,9 +78,12 @@ def main() -> None:
           f"Dask LocalCluster of {options.workers} workers started in "
           f"{time.perf_counter() - start:.1f} s")  # fmt: skip
     modes = [("in-process, batched", {}), ("dask, batched", {"scheduler": None})]
-    if not options.skip_single:
-        modes = [("in-process, single runs", {"batched": False}), *modes,
-                 ("dask, single runs", {"batched": False, "scheduler": None})]  # fmt: skip
+    single = [("in-process, single runs", {"batched": False}),
+              ("dask, single runs", {"batched": False, "scheduler": None})]  # fmt: skip
+    if options.skip_batched:
+        modes = single
+    elif not options.skip_single:
+        modes = [single[0], *modes, single[1]]
     tables, seconds = {}, {}
     try:
         for name, keywords in modes:
