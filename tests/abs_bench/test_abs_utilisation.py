@@ -64,3 +64,12 @@ def test_abs_rate_is_what_the_run_shows(paper_rig):
 def test_a_run_that_does_not_reach_the_window_is_refused(paper_rig):
     with pytest.raises(ParameterError, match="end_time"):
         adhesion_utilisation(paper_rig, end_time=0.2)
+
+
+def test_a_pressure_below_the_lock_pressure_is_refused(paper_rig):
+    # R13 measures z_AL with a full application; below the lock pressure the ECU has
+    # nothing to regulate and "z_abs" would be the constant-pressure rate (about 0.6 k)
+    lock_pressure = adhesion_coefficient(paper_rig)[1]
+    with pytest.raises(ParameterError, match=r"^control_pressure = 2 bar .* lock pressure"):
+        adhesion_utilisation(paper_rig, pneumatics__control_pressure=2.0e5)
+    assert lock_pressure > 2.0e5

@@ -279,7 +279,9 @@ def adhesion_utilisation(rig: RigParameters, **changes) -> UtilisationResult:
     Raises
     ------
     ParameterError
-        When the drums do not slow from 0.8 v0 to 0.4 v0 within ``end_time``.
+        When the drums do not slow from 0.8 v0 to 0.4 v0 within ``end_time``, or the control
+        pressure is below the lock pressure (the ECU would have nothing to regulate, and
+        ``z_abs`` would be a constant-pressure rate, not the ABS's).
     """
     from vdlab.abs_bench.rig import run_parameters
 
@@ -292,6 +294,16 @@ def adhesion_utilisation(rig: RigParameters, **changes) -> UtilisationResult:
         end_speed=0.999 * WINDOW_END * rig.initial_speed,
     )
     z_abs = braking_rate(abs_run)
+    pressure = rig.pneumatics.control_pressure
+    if lock_pressure is not None and pressure < lock_pressure:
+        # R13's z_AL is measured with a pressure that would lock the wheels without ABS
+        raise ParameterError(
+            f"control_pressure = {pressure / 1e5:g} bar is not allowed here: the test brakes "
+            f"with a pressure above the lock pressure ({lock_pressure / 1e5:.3g} bar), so "
+            "that the ECU regulates; raise it",
+            "control_pressure",
+            pressure,
+        )
     if z_abs is None or not k_peak > 0.0:
         raise ParameterError(
             f"end_time = {rig.end_time:g} s is too short: the drums do not slow from "
