@@ -98,6 +98,9 @@ FIXTURE_OF_DEST = {
 WARM_KERNELS = Path(__file__).resolve().parents[1] / "tests" / "warm_kernels.py"
 """The suite's kernel warm-up (every compiled specialisation the labs use)."""
 
+POSITIONAL_FIXTURES = {("batch", "file"): "batch.csv", ("report", "session"): "session.json"}
+"""The input file of commands whose positional argument is a file."""
+
 TIR_TYRE_COMMANDS = ("cornering", "handling", "abs")
 """Commands whose ``--tyre-file`` is a Magic Formula ``.tir``, not a tyre-lab TOML."""
 
@@ -106,6 +109,8 @@ def fixture_of(command: str, dest: str) -> str | None:
     """The valid input file of option ``dest`` of ``command``."""
     if dest == "tyre_file" and command.split()[0] in TIR_TYRE_COMMANDS:
         return "tyre.tir"
+    if (command, dest) in POSITIONAL_FIXTURES:
+        return POSITIONAL_FIXTURES[(command, dest)]
     return FIXTURE_OF_DEST.get(dest)
 
 
@@ -236,6 +241,8 @@ def option_kind(command: str, action) -> str:
     if dest in FIXTURE_OF_DEST:
         return "input-file"
     metavar = str(action.metavar or "")
+    if metavar == "DIR" and command != "gui" and command != "report":
+        return "folder"  # written into (created if missing); gui/report read theirs
     if action.type is Path or "PATH" in metavar or "FILE" in metavar:
         return (
             "output-file" if re.search(r"\b(write|save)", action.help or "", re.I) else "input-file"
@@ -283,6 +290,16 @@ def edge_values(valid_range) -> list[tuple[str, str]]:
     below = low / 10 if low > 0 else (low * 10 if low < 0 else -1.0)
     cases += [(repr(above), "error"), (repr(below), "error")]
     return cases
+
+
+FOLDER_CASES = (
+    ("a new folder", "new-folder", "ok"),
+    ("an existing folder", "folder", "ok"),
+    ("a file, not a folder", "empty.txt", "error"),
+    ("under a file", "empty.txt/sub", "error"),
+    ("the empty name", "", "error"),
+)
+"""Cases of an option naming a folder to write into (``--save-runs DIR``, ``--cache DIR``)."""
 
 
 def file_cases(kind: str, fixture: str | None) -> list[tuple[str, str, str]]:
@@ -356,12 +373,20 @@ def option_cases(command: str, action, per_option: int | None, timeout: float) -
         shown = value if shown is None else shown
         cases.append(Case(command, flag, shown, argv, expect, must_name or names, timeout))
 
+    if kind == "folder":  # any name is a folder name; what can go wrong is the file system
+        for description, path, expect in FOLDER_CASES:
+            add(path, expect, shown=description, must_name=names + ([path] if path else []))
+        return cases
     if kind in ("input-file", "output-file") or (command, flag) in ALSO_FILE:
         fixture = fixture_of(command, action.dest) or ALSO_FILE.get((command, flag))
         file_kind = "output-file" if kind == "output-file" else "input-file"
         for description, path, expect in file_cases(file_kind, fixture):
             if path == "" and action.nargs == "?":
                 expect = "any"  # --plot= is the bare --plot (a window, or a default name)
+            if command == "batch" and path.startswith(("nokey-", "nan-")):
+                # a batch's missing column is the command's default; a NaN cell is that
+                # row's error in the table, the other rows still run (exit status 0)
+                expect = "any"
             # the error may name the flag or the file (a bad file's content)
             add(path, expect, shown=description, must_name=names + ([path] if path else []))
         if kind in ("input-file", "output-file"):
