@@ -589,7 +589,9 @@ def _child(case: Case, folder: Path, out: Path, err: Path, memory_bytes: int) ->
 def _start(case, folder, scratch, memory_bytes, mode):
     out = scratch / f"{id(case)}.out"
     err = scratch / f"{id(case)}.err"
-    if mode == "fork":
+    # the web app's worker pool starts its processes by spawning, which a child forked
+    # from this script cannot do (multiprocessing refuses: the child is mid-bootstrap)
+    if mode == "fork" and case.command != "gui":
         pid = os.fork()
         if pid == 0:
             _child(case, folder, out, err, memory_bytes)

@@ -182,11 +182,11 @@ def run(args) -> int:
 
     configure_logging()
     configure_shared_pool(args.workers, time_limit)
+    print("vdlab gui: loading the models ...", flush=True)
     if num_procs == 1:
         # The workers load the models before the server listens, so that no student's
         # first run waits for them (with several server processes each forks its own).
         shared_runner().wait_ready()
-    print("vdlab gui: loading the models ...", flush=True)
     shown_host = "localhost" if host in ("127.0.0.1", "0.0.0.0") else host
     print(f"vdlab gui: serving on http://{shown_host}:{port}/ (press Ctrl+C to stop)", flush=True)
     if host == "0.0.0.0":
