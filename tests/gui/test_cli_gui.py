@@ -68,3 +68,18 @@ def test_a_data_dir_that_is_a_file_is_one_line(capsys, tmp_path):
     assert main(["gui", "--no-browser", "--port", "0", "--data-dir", str(a_file)]) == 2
     error = capsys.readouterr().err
     assert error.count("\n") == 1 and "--data-dir" in error and "is a file" in error
+
+
+def test_an_empty_data_folder_name_is_refused_not_read_as_the_current_folder(capsys):
+    from vdlab.cli.main import main as cli_main
+
+    for argv in (
+        ["gui", "--no-browser", "--data-dir="],
+        ["report", "x", "--out", "-", "--data-dir", " "],
+    ):
+        try:
+            status = cli_main(argv)
+        except SystemExit as stop:
+            status = stop.code
+        err = capsys.readouterr().err
+        assert status == 2 and err.count("\n") == 1 and "--data-dir" in err, (argv, err)

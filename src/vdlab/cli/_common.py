@@ -104,6 +104,14 @@ def number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
 
 
+def folder_path(text: str) -> Path:
+    """argparse type of a folder option: the empty name is refused (``Path("")`` would
+    silently be the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("the empty name is not a folder; give a folder's path")
+    return Path(text)
+
+
 def is_stdout(path) -> bool:
     """Whether an output option asks for standard output (``-``)."""
     return str(path) == STDOUT

@@ -10,8 +10,8 @@ worker processes (``--workers``); ``--num-procs`` starts several server processe
 from __future__ import annotations
 
 import socket
-from pathlib import Path
 
+from vdlab.cli._common import folder_path
 from vdlab.errors import ParameterError
 from vdlab.validation import require_in_range, require_integer_in_range
 
@@ -52,7 +52,7 @@ def add_parser(subparsers) -> None:
     )
     parser.add_argument(
         "--data-dir",
-        type=Path,
+        type=folder_path,
         default=None,
         metavar="DIR",
         help="folder of the saved sessions (default: the user's data folder, e.g. "

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from vdlab.cli._common import folder_path
 from vdlab.errors import InputFileError, UnknownNameError
 
 MAX_SESSION_FILE_BYTES = 64 * 1024 * 1024
@@ -35,7 +36,7 @@ def add_parser(subparsers) -> None:
     )
     parser.add_argument(
         "--data-dir",
-        type=Path,
+        type=folder_path,
         default=None,
         metavar="DIR",
         help="the web app's folder of saved sessions (default: the user's data folder)",
