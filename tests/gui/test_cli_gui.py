@@ -83,3 +83,21 @@ def test_an_empty_data_folder_name_is_refused_not_read_as_the_current_folder(cap
             status = stop.code
         err = capsys.readouterr().err
         assert status == 2 and err.count("\n") == 1 and "--data-dir" in err, (argv, err)
+
+
+def test_a_bad_extra_origin_and_a_data_folder_beside_a_session_file_are_refused(capsys, tmp_path):
+    from vdlab.cli.gui import check_origin
+    from vdlab.cli.main import main as cli_main
+    from vdlab.errors import ParameterError
+
+    for good in ("lab.example.org", "lab.example.org:443", "10.0.0.5:5006", "*"):
+        assert check_origin(good) == good
+    for bad in ("1,,2", "a b", "host:99999", "host:1:2", ""):
+        with pytest.raises(ParameterError, match="^allow_origin = "):
+            check_origin(bad)
+    session = tmp_path / "s.json"
+    session.write_text('{"format": "vdlab-session", "labs": {"cornering": {}}}', encoding="utf-8")
+    # a session file carries its data: a data folder beside it would be ignored, so say so
+    status = cli_main(["report", str(session), "--out", "-", "--data-dir", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert status == 2 and "--data-dir" in err and "session id only" in err

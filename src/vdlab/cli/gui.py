@@ -9,6 +9,7 @@ worker processes (``--workers``); ``--num-procs`` starts several server processe
 
 from __future__ import annotations
 
+import re
 import socket
 
 from vdlab.cli._common import folder_path
@@ -164,10 +165,29 @@ def _open_store(args):
         ) from None
 
 
+_ORIGIN = re.compile(r"^(\*|[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?)(:(\d{1,5}|\*))?$")
+
+
+def check_origin(origin: str) -> str:
+    """A host name (or ``*``) with an optional port, as the browser sends it in ``Origin``."""
+    found = _ORIGIN.match(origin)
+    port = found.group(4) if found else None
+    if not found or (port not in (None, "*") and not 1 <= int(port) <= 65535):
+        raise ParameterError(
+            f"allow_origin = {origin!r} is not allowed; give a host name with an optional "
+            "port, such as lab.example.org or lab.example.org:443",
+            "allow_origin",
+            origin,
+        )
+    return origin
+
+
 def run(args) -> int:
     host = check_host(args.host)
     port = _choose_port(host, args.port)
     num_procs = require_integer_in_range("num_procs", args.num_procs, 1, MAX_PROCESSES)
+    for origin in args.allow_origin:
+        check_origin(origin)
     if args.workers is not None:
         require_integer_in_range("workers", args.workers, 1, MAX_PROCESSES)
     from vdlab.gui.worker import RUN_TIME_BUDGET

@@ -12,7 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from vdlab.cli._common import folder_path
-from vdlab.errors import InputFileError, UnknownNameError
+from vdlab.errors import InputFileError, ParameterError, UnknownNameError
 
 MAX_SESSION_FILE_BYTES = 64 * 1024 * 1024
 """Largest session file read [bytes] (a session with every upload at its limit fits)."""
@@ -44,6 +44,11 @@ def add_parser(subparsers) -> None:
     parser.set_defaults(handler=run)
 
 
+def _is_session_file(source: str) -> bool:
+    path = Path(source)
+    return path.suffix.lower() == ".json" or path.exists()
+
+
 def session_labs(source: str, data_dir: Path | None = None) -> dict:
     """``{lab: saved state}`` of a session id or a session file.
 
@@ -62,7 +67,7 @@ def session_labs(source: str, data_dir: Path | None = None) -> dict:
     )
 
     path = Path(source)
-    if path.suffix.lower() == ".json" or path.exists():
+    if _is_session_file(source):
         from vdlab.io.paths import read_text
 
         text = read_text("session", path, MAX_SESSION_FILE_BYTES)
@@ -106,6 +111,13 @@ def run(args) -> int:
     from vdlab.gui.report import session_report_html
 
     labs = session_labs(args.session, args.data_dir)
+    if args.data_dir is not None and _is_session_file(args.session):
+        raise ParameterError(
+            f"data_dir = {str(args.data_dir)!r} is not used with a session file; give it "
+            "with a session id only",
+            "data_dir",
+            str(args.data_dir),
+        )
     text = session_report_html(labs)
 
     def write(target) -> None:
