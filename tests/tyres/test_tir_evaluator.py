@@ -264,6 +264,27 @@ def test_kernels_match_the_vectorised_evaluator(example, chrono):
         assert mf_kernels.lateral_force(version, c, 0.07, 0.0) == 0.0  # wheel off the ground
 
 
+@pytest.mark.parametrize("name", [EXAMPLE, CHRONO])
+def test_a_shared_load_evaluated_once_gives_the_per_point_values(name):
+    # A load and camber the same at every point are evaluated once (as numbers); one
+    # different last point makes them arrays evaluated per point. Both must agree: the
+    # same operations on the same values, so only numpy's scalar and SIMD transcendental
+    # loops may differ (a few ulp): 1e-13 of the largest force or moment bounds it.
+    tyre = load_tir_preset(name)
+    kappa, alpha = np.meshgrid(np.linspace(-0.6, 0.6, 25), np.radians(np.linspace(-20, 20, 25)))
+    kappa, alpha = np.append(kappa.ravel(), 0.1), np.append(alpha.ravel(), 0.05)
+    for camber in (0.0, 0.04):
+        loads = np.full(kappa.size, 0.9 * tyre.nominal_load)
+        cambers = np.full(kappa.size, camber)
+        shared = tyre.forces(kappa, alpha, cambers, loads)
+        loads[-1], cambers[-1] = 1.1 * tyre.nominal_load, camber + 0.01
+        per_point = tyre.forces(kappa, alpha, cambers, loads)
+        for column in ("fx", "fy", "mx", "my", "mz"):
+            one, other = shared.columns[column][:-1], per_point.columns[column][:-1]
+            assert np.max(np.abs(one - other)) <= 1e-13 * np.max(np.abs(other)), column
+        assert shared.fy[-1] != per_point.fy[-1]  # the last point did change
+
+
 def test_cornering_stiffness_is_the_slope_of_the_curve(symmetric):
     # Second method: central difference of Fy at alpha = 0 (no shifts), step 1e-5 rad:
     # truncation ~ Fy''' h^2 / 6, relative 1e-9; rounding 1e-16 * 4e3 / 1e-5 = 4e-8 N/rad.

@@ -322,7 +322,7 @@ class MagicFormulaTyre:
         version, coefficients = self.kernel_arguments(side)
         forces = kernels.tyre_forces_numpy(
             version, coefficients, flat[0], flat[1], flat[2], flat[3],
-            np.full(count, pressure), np.full(count, speed), bool(combined),
+            np.float64(pressure), np.float64(speed), bool(combined),
         )  # fmt: skip
         columns = dict(zip(("slip_ratio", "slip_angle", "camber", "load"), shaped, strict=True))
         columns = {name: np.array(value) for name, value in columns.items()}

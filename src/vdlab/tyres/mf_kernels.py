@@ -256,9 +256,11 @@ def iso_forces(version, c, kappa, alpha, gamma, fz, pressure, speed, combined): 
     alpha_star, gamma_star = tan_alpha, math.sin(gamma)
     cos_alpha = 1.0 / math.sqrt(1.0 + tan_alpha * tan_alpha)  # cos(alpha'), [2] (4.E6)
     fz0, dfz, dpi = load_terms(c, fz, pressure, version)
-    slip_speed = abs(speed) * math.sqrt(kappa * kappa + tan_alpha * tan_alpha)
-    decay = 1.0 + c[LMUV] * slip_speed / c[LONGVL]  # [2] (4.E7)
-    lmux, lmuy = c[LMUX] / decay, c[LMUY] / decay
+    lmux, lmuy = c[LMUX], c[LMUY]
+    if c[LMUV] != 0.0:  # without speed decay (LMUV = 0) mu_x, mu_y depend on the load only
+        slip_speed = abs(speed) * math.sqrt(kappa * kappa + tan_alpha * tan_alpha)
+        decay = 1.0 + c[LMUV] * slip_speed / c[LONGVL]  # [2] (4.E7)
+        lmux, lmuy = lmux / decay, lmuy / decay
     fx0, mux, kxk = longitudinal_pure(c, kappa, gamma, fz, dfz, dpi, lmux)
     fy0, muy, kya, shy, svy, by, cy = lateral_pure(
         c, version, alpha_star, gamma_star, fz, fz0, dfz, dpi, lmuy
@@ -553,11 +555,64 @@ def empty_output(count: int) -> np.ndarray:
 # The vectorised evaluator runs the *same* functions as the kernels, their Python code
 # re-bound to numpy: math.atan -> numpy.arctan and so on, min -> numpy.minimum. numpy's
 # SIMD transcendental functions evaluate a large array several times faster than a loop
-# of scalar calls, and one source of the equations serves both uses.
+# of scalar calls, and one source of the equations serves both uses. Where to look for
+# the time (10,000 combined-slip points): the sines and cosines (numpy's float64 sin/cos
+# are scalar loops, so they are formed from the SIMD tangent of the half angle), the
+# magic-formula chains (in place, in two work arrays), and the terms that depend only on
+# the load, camber, pressure and speed (evaluated once when they are shared by all points,
+# see tyre_forces_numpy). Against plain libm sin/cos the results differ by at most a few
+# ulp: 2e-15 of the largest value of each force and moment (measured, random inputs).
+def _half_angle_sin(x):
+    """``sin(x)`` as ``2 t / (1 + t^2)``, ``t = tan(x / 2)``: numpy's float64 ``sin`` is a
+    scalar loop, its ``tan`` SIMD (about 2 times faster with the arithmetic); the two
+    differ by at most 2.3e-16 (1 ulp of 1) for |x| < pi, where the equations use it."""
+    t = np.tan(0.5 * x)
+    return 2.0 * t / (1.0 + t * t)
+
+
+def _half_angle_cos(x):
+    """``cos(x)`` as ``2 / (1 + t^2) - 1``, ``t = tan(x / 2)`` (see :func:`_half_angle_sin`;
+    the same bound, absolute)."""
+    t = np.tan(0.5 * x)
+    return 2.0 / (1.0 + t * t) - 1.0
+
+
+def _numpy_magic_core(b, c, e, x, cosine):
+    """``sin`` or ``cos`` of ``C atan(B x - E (B x - atan(B x)))`` as :func:`_magic` and
+    :func:`_weight` compute it, in place in two work arrays (the same operations)."""
+    bx = b * x
+    if np.ndim(bx) == 0:
+        phi = c * np.arctan(bx - e * (bx - np.arctan(bx)))
+        return _half_angle_cos(phi) if cosine else _half_angle_sin(phi)
+    phi = np.arctan(bx)
+    np.subtract(bx, phi, out=phi)
+    phi = np.multiply(phi, e, out=phi) if np.ndim(e) == 0 or np.shape(e) == phi.shape else phi * e
+    np.subtract(bx, phi, out=phi)
+    np.arctan(phi, out=phi)
+    np.multiply(phi, c, out=phi)
+    np.multiply(phi, 0.5, out=phi)
+    np.tan(phi, out=phi)  # t = tan(x / 2)
+    np.multiply(phi, phi, out=bx)
+    np.add(bx, 1.0, out=bx)  # 1 + t^2
+    if cosine:
+        np.divide(2.0, bx, out=bx)
+        return np.subtract(bx, 1.0, out=bx)
+    np.multiply(phi, 2.0, out=phi)
+    return np.divide(phi, bx, out=phi)
+
+
+def _numpy_magic(b, c, e, x):
+    return _numpy_magic_core(b, c, e, x, False)
+
+
+def _numpy_weight(b, c, e, x):
+    return _numpy_magic_core(b, c, e, x, True)
+
+
 class _NumpyMath:
     atan = staticmethod(np.arctan)
-    sin = staticmethod(np.sin)
-    cos = staticmethod(np.cos)
+    sin = staticmethod(_half_angle_sin)
+    cos = staticmethod(_half_angle_cos)
     tan = staticmethod(np.tan)
     exp = staticmethod(np.exp)
     sqrt = staticmethod(np.sqrt)
@@ -565,7 +620,7 @@ class _NumpyMath:
 
 
 def _numpy_sign(x):
-    return np.where(x >= 0.0, 1.0, -1.0)
+    return (x >= 0.0) * 2.0 - 1.0  # 1.0 where x >= 0, else -1.0, as _sign
 
 
 def _numpy_all_zero(x):
@@ -575,7 +630,7 @@ def _numpy_all_zero(x):
 _REBOUND = (
     "load_terms longitudinal_pure cornering_stiffness_iso lateral_shape lateral_curvature "
     "lateral_pure longitudinal_weight "
-    "lateral_weight overturning_moment rolling_moment iso_forces aligning_moment _magic _weight"
+    "lateral_weight overturning_moment rolling_moment iso_forces aligning_moment"
 ).split()
 
 
@@ -584,6 +639,7 @@ def _numpy_functions() -> dict:
 
     namespace = dict(globals())
     namespace.update(math=_NumpyMath, min=np.minimum, _sign=_numpy_sign, _all_zero=_numpy_all_zero)
+    namespace.update(_magic=_numpy_magic, _weight=_numpy_weight)
     for name in _REBOUND:
         code = globals()[name].py_func.__code__
         namespace[name] = types.FunctionType(code, namespace, name)
@@ -599,13 +655,42 @@ def iso_forces_numpy(version, c, kappa, alpha, gamma, fz, pressure, speed, combi
         return _NUMPY["iso_forces"](version, c, kappa, alpha, gamma, fz, pressure, speed, combined)
 
 
+def _uniform(values):
+    """``values`` as one number when every element is the same (sign of zero included),
+    so that what depends only on it is evaluated once; else the array itself."""
+    values = np.asarray(values, dtype=float)
+    if values.ndim == 0:
+        return values[()]
+    first = values.flat[0] if values.size else 0.0
+    if values.size and np.all(values == first) and np.all(np.signbit(values) == np.signbit(first)):
+        return np.float64(first)
+    return values
+
+
 def tyre_forces_numpy(version, c, kappa, alpha, gamma, fz, pressure, speed, combined):
-    """:func:`tyre_forces` on equal-shape numpy arrays: ``(fx, fy, mx, my, mz)`` in SAE."""
+    """:func:`tyre_forces` on equal-shape numpy arrays: ``(fx, fy, mx, my, mz)`` in SAE.
+
+    A load, camber, pressure or speed that is the same at every point is passed on as one
+    number, so that the terms depending on it alone (the load increments, stiffnesses,
+    peak factors, moment factors) are evaluated once rather than per point: the same
+    arithmetic on the same values."""
     side = c[MIRROR]
+    kappa, alpha = np.asarray(kappa, dtype=float), np.asarray(alpha, dtype=float)
+    shape = np.broadcast_shapes(kappa.shape, alpha.shape, np.shape(gamma), np.shape(fz))
+    gamma, fz, pressure, speed = (_uniform(v) for v in (gamma, fz, pressure, speed))
     loaded = fz > 0.0
-    safe_fz = np.where(loaded, fz, 1.0)
+    if np.ndim(fz) == 0:
+        if not loaded:
+            return tuple(np.zeros(shape) for _ in range(5))
+        safe_fz = fz
+    else:
+        safe_fz = np.where(loaded, fz, 1.0)
     forces = iso_forces_numpy(
         version, c, kappa, side * alpha, side * gamma, safe_fz, pressure, speed, combined
     )
-    fx, fy, mx, my, mz = (np.where(loaded, f, 0.0) for f in forces)
+    forces = [np.array(np.broadcast_to(f, shape), dtype=float) for f in forces]
+    if np.ndim(fz) != 0 and not loaded.all():
+        for f in forces:
+            f[~loaded] = 0.0
+    fx, fy, mx, my, mz = forces
     return iso_to_sae.py_func(fx, side * fy, side * mx, my, side * mz)
