@@ -157,3 +157,25 @@ def test_bulk_and_sample_by_sample_axle_forces_agree(car):
             scale = np.max(np.abs(full))
             np.testing.assert_allclose(bulk, full, rtol=0, atol=1e-9 * scale)
             np.testing.assert_allclose(kernel, full, rtol=0, atol=1e-9 * scale)
+
+
+def test_a_file_read_again_is_parsed_again_only_when_its_text_changed(
+    car, tmp_path, unshifted_file
+):
+    path = tmp_path / "edited.tir"
+    text = unshifted_file.read_text()
+    path.write_text(text)
+    first, again = axle_tyres(car, path), axle_tyres(car, str(path))
+    assert again.tyre is first.tyre  # same text: the tyre parsed before
+    # PKY1 (the cornering stiffness factor, [2] (4.E25)) halved: without shifts the axle's
+    # stiffness is 2 (-Kya), proportional to PKY1, so it halves too, at once, although the path and (within a clock tick) the modification time are equal.
+    path.write_text(re.sub(r"(?m)^PKY1(\s*)=\s*\S+", r"PKY1\g<1>= -9", text))
+    edited = axle_tyres(car, path)
+    assert edited.tyre is not first.tyre
+    assert edited.vehicle.cornering_stiffness_front == pytest.approx(
+        0.5 * first.vehicle.cornering_stiffness_front,
+        rel=1e-12,  # rounding only
+    )
+    path.write_text("not a tyre file\n")
+    with pytest.raises(InputFileError, match="^tyre_file"):
+        axle_tyres(car, path)

@@ -183,6 +183,37 @@ class AxleTyres:
         return lines
 
 
+_READ_FILES: dict = {}
+"""``{(path, text): MagicFormulaTyre}`` of the last few ``.tir`` files read by path."""
+_READ_FILES_KEPT = 8
+
+
+def read_tyre_file(path):
+    """The :class:`~vdlab.tyres.magic_formula.MagicFormulaTyre` of the ``.tir`` file
+    ``path`` (errors name ``tyre_file``).
+
+    The file is read every time, but parsed only when its text differs from the last
+    time it was read: parsing costs about twice a whole 10 s step-steer run, and runs of a
+    sweep or a page name the same file again and again. The same tyre object is returned
+    for the same text (it is not changed by the labs)."""
+    from vdlab.errors import InputFileError
+    from vdlab.io.paths import read_text
+    from vdlab.tyres.magic_formula import MagicFormulaTyre
+    from vdlab.tyres.tir import parse_tir_text
+
+    key = (str(path), read_text("tyre_file", path))
+    tyre = _READ_FILES.get(key)
+    if tyre is None:
+        try:  # as vdlab.tyres.tir.read_tir_file does
+            tyre = MagicFormulaTyre(parse_tir_text(key[1], key[0]))
+        except InputFileError as error:
+            raise InputFileError(f"tyre_file: {error.message}", "tyre_file", key[0]) from None
+        if len(_READ_FILES) >= _READ_FILES_KEPT:
+            del _READ_FILES[next(iter(_READ_FILES))]  # the oldest
+        _READ_FILES[key] = tyre
+    return tyre
+
+
 def _as_tyre_file(tyre):
     """The MagicFormulaTyre of ``tyre`` if it names a ``.tir`` file, else None."""
     from vdlab.tyres.magic_formula import MagicFormulaTyre
@@ -192,7 +223,7 @@ def _as_tyre_file(tyre):
     if isinstance(tyre, os.PathLike) or (
         isinstance(tyre, str) and tyre.strip().lower().endswith(".tir")
     ):
-        return MagicFormulaTyre.from_file(tyre, "tyre_file")
+        return read_tyre_file(tyre)
     return None
 
 

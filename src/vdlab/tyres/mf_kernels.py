@@ -442,8 +442,12 @@ def axle_curve_force(curve, row, start, tan_alpha):  # pragma: no cover - numba
 
 
 def axle_curve_force_numpy(curve, tan_alpha):
-    """:func:`axle_curve_force` of the 1-D axle ``curve`` over an array of ``tan(alpha)``
-    (numpy's SIMD arctangent; the same arithmetic, in place in two work arrays)."""
+    """:func:`axle_curve_force` of the 1-D axle ``curve`` over an array of ``tan(alpha)``:
+    the same arithmetic in place in a few work arrays, with numpy's SIMD arctangent and
+    the sine from the SIMD tangent of the half angle (:func:`_half_angle_sin`, within
+    2.3e-16 of ``sin``; numpy's float64 ``sin`` is a scalar loop). The curvature above or
+    below the peak's centre is picked by multiplying with 0 or 1 (exact) rather than by a
+    mask, whose random pattern of signs costs more than the arithmetic."""
     mirrored, dy, by, cy, e_above, e_below, shy, svy = (float(v) for v in curve)
     tan_alpha = np.asarray(tan_alpha, dtype=float)
     total = np.empty_like(tan_alpha)
@@ -455,8 +459,14 @@ def axle_curve_force_numpy(curve, tan_alpha):
         # out += sign * Fy0(sign * tan_alpha): dy sin(cy atan(bx - ey (bx - atan(bx)))) + svy
         np.multiply(tan_alpha, sign, out=work)
         np.add(work, shy, out=work)  # alpha_y
-        np.copyto(curvature, e_below)
-        curvature[work >= 0.0] = e_above
+        if e_above == e_below:
+            curvature.fill(e_above)
+        else:  # e_above where alpha_y >= 0, else e_below: 1 * e + 0 * e' is exact
+            np.greater_equal(work, 0.0, out=phi)  # 1.0 or 0.0
+            np.multiply(phi, e_above, out=curvature)
+            np.subtract(1.0, phi, out=phi)
+            np.multiply(phi, e_below, out=phi)
+            np.add(curvature, phi, out=curvature)
         np.multiply(work, by, out=work)  # B alpha_y
         np.arctan(work, out=phi)
         np.subtract(work, phi, out=phi)
@@ -464,7 +474,12 @@ def axle_curve_force_numpy(curve, tan_alpha):
         np.subtract(work, phi, out=work)  # B x - E (B x - atan(B x))
         np.arctan(work, out=work)
         np.multiply(work, cy, out=work)
-        np.sin(work, out=work)
+        np.multiply(work, 0.5, out=work)  # sin(x) = 2 t / (1 + t^2), t = tan(x / 2)
+        np.tan(work, out=work)
+        np.multiply(work, work, out=phi)
+        np.add(phi, 1.0, out=phi)
+        np.multiply(work, 2.0, out=work)
+        np.divide(work, phi, out=work)
         np.multiply(work, dy, out=work)
         np.add(work, svy, out=work)
         if sign > 0.0:
