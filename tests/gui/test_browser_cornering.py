@@ -111,3 +111,40 @@ def test_the_shell_shows_the_cornering_tab_and_opens_the_tab_of_the_address(gui_
     page, _ = new_page(gui_server.url + "/?lab=abs&initial_speed=10")
     page.get_by_text("Results: ABS off and on").first.wait_for(timeout=60_000)
     assert page.locator(".field-initial_speed input").first.input_value() == "10"
+
+
+def test_a_tir_upload_drives_both_models_names_a_bad_file_and_survives_a_reload(
+    gui_server, new_page, tmp_path
+):
+    from pathlib import Path
+
+    from vdlab.cornering import handling_metrics, load_preset
+    from vdlab.cornering.tyre_choice import axle_tyres
+
+    tir = Path(__file__).resolve().parents[2] / "src/vdlab/presets/tir/vdlab-example-mf61.tir"
+    page, _ = new_page(gui_server.page_url("cornering"))
+    wait_for_run(page, 1)
+    chooser = page.locator(".upload-tyre input[type=file]")
+    bad = tmp_path / "bad.tir"
+    bad.write_text("this is not a tyre file\n")
+    chooser.set_input_files(str(bad))
+    message = wait_for_message(page, "Tyre file (.tir): bad.tir")
+    assert "is not a tyre property file" in message.text_content()
+    assert "Traceback" not in page.content()
+    chooser.set_input_files(str(tir))
+    wait_for_run(page, 2)
+    status = page.locator(".vdlab-tyre-file-status").first
+    assert "vdlab-example-mf61.tir (MF 6.1)" in status.text_content()
+    assert page.locator(".vdlab-error-text", has_text="Tyre file").count() == 0
+    # The feedback (linear model) uses the file's axle stiffnesses at the static loads of
+    # the default car (passenger-car, 20 m/s), not the car's own: K from those stiffnesses.
+    car = load_preset("passenger-car")
+    with_file = handling_metrics(axle_tyres(car, tir).vehicle, 20.0).understeer_gradient
+    assert float(shown_values(page)["understeer_gradient"][0]) == with_file
+    assert with_file != handling_metrics(car, 20.0).understeer_gradient
+    # A reload brings the file back from the session store.
+    page.goto(gui_server.page_url("cornering"))
+    wait_for_run(page, 2)
+    status = page.locator(".vdlab-tyre-file-status").first
+    assert "vdlab-example-mf61.tir (MF 6.1)" in status.text_content()
+    assert float(shown_values(page)["understeer_gradient"][0]) == with_file

@@ -393,3 +393,33 @@ def test_a_bad_query_value_is_shown_at_its_field():
 def test_every_field_has_a_label_and_unit():
     for spec in FIELD_SPECS.values():
         assert spec.label and spec.unit and spec.help
+
+
+def test_a_tyre_file_upload_is_the_tyre_of_both_models_and_a_bad_one_keeps_it(session):
+    from vdlab.cornering.tyre_choice import axle_tyres
+    from vdlab.tyres.magic_formula import MagicFormulaTyre
+
+    tir = Path(core.__file__).resolve().parents[1] / "presets/tir/vdlab-example-mf61.tir"
+    session.set_value("tyre", "tir")  # chosen before any file: said at the file's field
+    assert session.validate() is None and "no file loaded" in session.errors["tyre_file"]
+    assert session.load_tyre_file(tir.read_bytes(), "my-tyre.tir")
+    inputs = session.validate()
+    assert isinstance(inputs.tyre, MagicFormulaTyre) and session.values["tyre"] == "tir"
+    assert inputs.settings["tyre"] == "my-tyre.tir (MF 6.1)"
+    # the status line gives the stiffnesses the linear model then uses: the file's
+    used = axle_tyres(inputs.vehicle, inputs.tyre).vehicle
+    assert f"C_αf = {used.cornering_stiffness_front:.5g} N/rad" in session.tyre_file_status()
+    for data, text in ((b"", "is empty"), (b"[MODEL]\nFITTYP = 61\n", "FNOMIN is missing"),
+                       (b"\xff\xfe", "UTF-8"), (b"x" * (MAX_UPLOAD_BYTES + 1), "MiB")):  # fmt: skip
+        assert not session.load_tyre_file(data, "bad.tir")
+        message = session.errors["tyre_file"]
+        assert message.startswith("Tyre file (.tir):") and text in message, message
+        assert session.validate() is not None  # the file loaded before stays in use
+        assert session.tyre_file.name == "my-tyre.tir"
+    # saved and restored with the session (a reload); a law chosen again needs no file
+    restored = CorneringSession()
+    restored.restore(session.to_saved())
+    assert restored.values["tyre"] == "tir" and restored.tyre_file.text == tir.read_text()
+    assert "tyre" not in restored.query()  # a file cannot travel in an address
+    session.set_value("tyre", "fiala")
+    assert session.validate().tyre == "fiala"

@@ -66,6 +66,7 @@ assert VEHICLE_KEYS == tuple(CORE_VEHICLE_FIELDS), "field A follows the core's v
 CHOICE_LABELS = {
     "steer_file": "Steer file (CSV)",
     "vehicle_file": "Vehicle file (TOML)",
+    "tyre_file": "Tyre file (.tir)",
     "tyre": "Non-linear tyre model",
     "steer_kind": "Steer input",
     "preset": "Preset",

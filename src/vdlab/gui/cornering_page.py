@@ -45,6 +45,7 @@ from vdlab.gui.cornering_figures import (
 )
 from vdlab.gui.cornering_render import render_feedback, render_history
 from vdlab.gui.cornering_state import CorneringSession
+from vdlab.gui.cornering_tyre_file import TYRE_FILE_CHOICE, TYRE_FILE_OPTION
 from vdlab.gui.fields import MAX_UPLOAD_BYTES, upload_limit_text
 from vdlab.gui.session import PageContext
 from vdlab.gui.style import MODEL_LABELS, MUTED_COLOUR, LiveHTML, card, help_text, show_error
@@ -56,6 +57,11 @@ SIDEBAR_WIDTH = 330
 STEER_CSV_HELP = (
     "CSV with a header line: columns time [s] and steer_angle [rad], or time [s] and "
     f"steer_deg [deg]. At most {upload_limit_text()}."
+)
+TYRE_FILE_HELP = (
+    "A Pacejka Magic Formula tyre property file (MF 5.2 / PAC2002, MF 6.1, MF 6.2): two "
+    "such tyres per axle at the static loads. The linear model then uses the file's "
+    f"cornering stiffnesses. At most {upload_limit_text()}."
 )
 EXPORT_TIME_BUDGET = 60.0
 """Longest the CSV export may take [s] (it re-runs the inputs and writes every sample)."""
@@ -112,11 +118,22 @@ class CorneringPage(LabPage):
             variant="outline", width=120, align="end", margin=(5, 10, 12, 0),
         )  # fmt: skip
         self.tyre = pn.widgets.Select(
-            label="Non-linear tyre model", options=list(NONLINEAR_TYRES),
+            label="Non-linear tyre model",
+            options={**{name: name for name in NONLINEAR_TYRES},
+                     TYRE_FILE_OPTION: TYRE_FILE_CHOICE},
             value=state.values["tyre"],
             description="Tyre of the non-linear model; dugoff is W&P eq. (6).",
             sizing_mode="stretch_width",
         )  # fmt: skip
+        self.tyre_upload = UploadField(
+            label="Tyre property file (.tir)", accept=".tir", max_bytes=MAX_UPLOAD_BYTES,
+            description=TYRE_FILE_HELP, sizing_mode="stretch_width",
+            css_classes=["upload-tyre"],
+        )  # fmt: skip
+        self.tyre_file_status = pn.pane.HTML("", styles={"color": MUTED_COLOUR,
+                                                         "font-size": "13px"},
+                                             css_classes=["vdlab-tyre-file-status"])  # fmt: skip
+        self.tyre_file_error = file_error_pane()
         self.calculate = pn.widgets.Button(
             label="Calculate", color="primary", sizing_mode="stretch_width", height=40
         )
@@ -174,6 +191,7 @@ class CorneringPage(LabPage):
         self.preset.param.watch(self._on_preset, "value")
         self.vehicle_upload.param.watch(self._on_vehicle_upload, "uploads")
         self.steer_upload.param.watch(self._on_steer_upload, "uploads")
+        self.tyre_upload.param.watch(self._on_tyre_upload, "uploads")
         self.steer_kind.param.watch(self._on_steer_kind, "value")
         self.speed_unit.param.watch(self._on_speed_unit, "value")
         self.tyre.param.watch(lambda event: self._on_field("tyre", event.new), "value")
@@ -227,6 +245,18 @@ class CorneringPage(LabPage):
             finally:
                 self._syncing = False
             self._update_steer_visibility()
+            self.request_run()
+        self._refresh_errors()
+
+    def _on_tyre_upload(self, event) -> None:
+        data = self.tyre_upload.content()
+        name = self.tyre_upload.filename or "tyre.tir"
+        if self.state.load_tyre_file(b"" if data is None else data, name):
+            self._syncing = True
+            try:
+                self.tyre.value = TYRE_FILE_CHOICE
+            finally:
+                self._syncing = False
             self.request_run()
         self._refresh_errors()
 
@@ -326,6 +356,7 @@ class CorneringPage(LabPage):
                 self._set_field_text(key, self.state.values[key])
             if self.state.preset:
                 self.preset.value = self.state.preset
+            self.tyre.value = self.state.values["tyre"]
         finally:
             self._syncing = False
         self._refresh_errors()
@@ -379,6 +410,8 @@ class CorneringPage(LabPage):
         if self.state.table_steer is not None:
             self.steer_file_status.object = f"Loaded: {html.escape(self.state.steer_file_name)}"
         show_error(self.general_error, errors.get(GENERAL) or errors.get("tyre"))
+        show_error(self.tyre_file_error, errors.get("tyre_file_use") or errors.get("tyre_file"))
+        self.tyre_file_status.object = html.escape(self.state.tyre_file_status())
         vehicle_bad = any(spec.key in errors for spec in VEHICLE_FIELDS)
         self.vehicle_download.disabled = vehicle_bad
         self.export_csv.disabled = self.state.last_inputs is None
@@ -409,6 +442,7 @@ class CorneringPage(LabPage):
             pn.Row(self.field_boxes["speed"], self.speed_unit, margin=0,
                    sizing_mode="stretch_width"),
             self.field_boxes["end_time"], self.field_boxes["sample_time"], self.tyre,
+            self.tyre_upload, self.tyre_file_status, self.tyre_file_error,
             letter="B",
         )  # fmt: skip
         sidebar = pn.Column(vehicle_card, input_card, width=SIDEBAR_WIDTH, margin=0)

@@ -9,6 +9,7 @@ from vdlab.gui.cornering_fields import INPUT_FIELDS, VEHICLE_FIELDS, field_title
 from vdlab.gui.cornering_render import render_feedback, render_history
 from vdlab.gui.cornering_state import CorneringSession
 from vdlab.gui.cornering_tasks import report_for
+from vdlab.gui.cornering_tyre_file import TYRE_FILE_CHOICE
 from vdlab.gui.report import ReportSection, lab_figures, table_html
 
 PLOTTED = ("lateral_velocity", "yaw_rate")
@@ -35,7 +36,11 @@ def cornering_section(saved: dict, outputs=PLOTTED) -> ReportSection:
             continue
         unit = session.values["speed_unit"] if spec.key == "speed" else spec.unit
         rows.append((spec.label, _shown(session, spec.key), unit))
-    rows.append(("Non-linear tyre model", session.values.get("tyre"), ""))
+    tyre_file = session.tyre_file if session.values.get("tyre") == TYRE_FILE_CHOICE else None
+    rows.append(("Non-linear tyre model", tyre_file.label if tyre_file else
+                 session.values.get("tyre"), ""))  # fmt: skip
+    if tyre_file is not None:
+        rows.append(("Tyre file", session.tyre_file_status().removeprefix("Loaded: "), ""))
     section.blocks.append(("Steer input and speed (field B)",
                            table_html(("input", "value", "unit"), rows)))  # fmt: skip
     if inputs is None:

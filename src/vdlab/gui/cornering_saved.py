@@ -1,7 +1,7 @@
 """The cornering page's saved session and address-bar query, with no Panel import.
 
 :func:`saved_state` is what the session store keeps for a browser (the fields as typed,
-the preset, the uploaded steer file, the run history, the faded overlays);
+the preset, the uploaded steer and tyre files, the run history, the faded overlays);
 :func:`restore_state` takes it back. :func:`query_of` is the query string of the page's
 inputs, so that the address reproduces the experiment; :func:`apply_query` fills the
 fields from one. A value in the query is treated as if the student had typed it: a bad
@@ -33,6 +33,7 @@ def saved_state(session) -> dict:
         "steer_file": {"name": session.steer_file_name, "text": session.steer_file_text}
         if session.steer_file_text
         else None,
+        "tyre_file": session.tyre_file.to_saved() if session.tyre_file is not None else None,
         "keep_overlays": session.keep_overlays,
         "history": session.history.to_saved(),
         "overlays": [
@@ -60,6 +61,11 @@ def restore_state(session, data: dict) -> None:
         kind = session.values.get("steer_kind")
         session.load_steer_csv(str(steer_file["text"]), str(steer_file.get("name") or "steer.csv"))
         session.values["steer_kind"] = kind
+    tyre_file = data.get("tyre_file")
+    if isinstance(tyre_file, dict) and tyre_file.get("text"):
+        tyre = session.values.get("tyre")
+        session.load_tyre_file(str(tyre_file["text"]), str(tyre_file.get("name") or "tyre.tir"))
+        session.values["tyre"] = tyre
     session.keep_overlays = bool(data.get("keep_overlays", True))
     session.history.restore(data.get("history") or {})
     overlays = []
@@ -88,7 +94,8 @@ def query_of(session) -> dict:
     query["speed_unit"] = session.values.get("speed_unit")
     for key in ("end_time", "sample_time"):
         query[key] = number_text(session.values.get(key))
-    query["tyre"] = session.values.get("tyre")
+    if session.values.get("tyre") in NONLINEAR_TYRES:  # a tyre file cannot travel in an address
+        query["tyre"] = session.values.get("tyre")
     return {key: str(value) for key, value in query.items() if value is not None}
 
 

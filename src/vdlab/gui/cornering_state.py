@@ -43,6 +43,7 @@ from vdlab.gui.cornering_fields import (
     speed_spec,
 )
 from vdlab.gui.cornering_tasks import CorneringOutcome, RunInputs
+from vdlab.gui.cornering_tyre_file import NO_TYRE_FILE, TYRE_FILE_CHOICE, TyreFile
 from vdlab.gui.decimation import strided_indices
 from vdlab.gui.fields import one_line, safe_file_name, upload_text
 from vdlab.gui.history import RunHistory
@@ -63,7 +64,9 @@ DEFAULT_VALUES = {
 }
 """Field B and the choices as a new page starts (a 1° step at 20 m/s for 10 s at 1 ms)."""
 
-_UPLOAD_ERRORS = ("vehicle_file", "steer_file", "preset")
+_UPLOAD_ERRORS = ("vehicle_file", "steer_file", "tyre_file", "preset")
+TYRE_CHOICES = (*NONLINEAR_TYRES, TYRE_FILE_CHOICE)
+"""The non-linear model's tyre choices: the laws, and the uploaded ``.tir`` file."""
 
 
 @dataclass(frozen=True)
@@ -98,6 +101,7 @@ class CorneringSession:
         self.table_steer = None
         self.steer_file_name = ""
         self.steer_file_text = ""
+        self.tyre_file: TyreFile | None = None
         self.outcome: CorneringOutcome | None = None
         self.last_inputs: RunInputs | None = None
         self.history = RunHistory() if burst_seconds is None else RunHistory(burst_seconds)
@@ -195,6 +199,39 @@ class CorneringSession:
         self.validate()
         return True
 
+    def load_tyre_file(self, data: bytes | str, filename: str = "tyre.tir") -> bool:
+        """Read an uploaded tyre property file (``.tir``, at most 5 MiB); True if good.
+
+        A good file becomes the non-linear model's tyre (the tyre choice switches to it);
+        a bad one leaves the file loaded before, if any, in use, with the message at the
+        field."""
+        try:
+            tyre_file = TyreFile.from_upload(data, filename)
+        except VdlabInputError as error:
+            self.errors["tyre_file"] = field_message("tyre_file", error)
+            return False
+        except (OSError, ValueError) as error:  # anything else the parser meets
+            self.errors["tyre_file"] = (
+                f"Tyre file (.tir): {filename!r} cannot be read: {one_line(error)}"
+            )
+            return False
+        self.errors.pop("tyre_file", None)
+        self.tyre_file = tyre_file
+        self.values["tyre"] = TYRE_FILE_CHOICE
+        self._changed("tyre_file")
+        self.validate()
+        return True
+
+    def tyre_file_status(self) -> str:
+        """The loaded file and the stiffnesses it gives the linear model ("" if none)."""
+        if self.tyre_file is None:
+            return ""
+        try:
+            vehicle = self._vehicle()
+        except VdlabInputError:
+            vehicle = None
+        return self.tyre_file.status(vehicle)
+
     def set_speed_unit(self, unit: str) -> None:
         """Switch the speed field's unit, converting its value so the speed is kept."""
         if unit not in SPEED_UNITS or unit == self.values["speed_unit"]:
@@ -243,19 +280,39 @@ class CorneringSession:
                     "the end time (the CLI takes longer runs)"
                 )
                 sample_time = None
-        tyre = self.values.get("tyre")
-        if tyre not in NONLINEAR_TYRES:
-            self.errors["tyre"] = (
-                f"Non-linear tyre model: {tyre!r} is not known; choose one of: "
-                f"{', '.join(NONLINEAR_TYRES)}"
-            )
+        tyre = self._check_tyre(vehicle)
         if self.values.get("steer_kind") == "csv" and self.table_steer is None:
             self.errors.setdefault(
                 "steer_file", "Steer file (CSV): no file loaded; upload one or choose Step/Sine"
             )
-        if self.blocking_errors() or None in (vehicle, steer, speed, end_time, sample_time):
+        if self.blocking_errors() or None in (vehicle, steer, speed, end_time, sample_time, tyre):
             return None
         return RunInputs(vehicle, steer, speed, end_time, sample_time, tyre, self._settings())
+
+    def _check_tyre(self, vehicle):
+        """The run's ``tyre=``: a law's name, or the uploaded file's tyre (checked on
+        ``vehicle``: its stiffness at the static loads must lie in the lab's range)."""
+        tyre = self.values.get("tyre")
+        if self.errors.get("tyre_file") == NO_TYRE_FILE:
+            del self.errors["tyre_file"]  # said again below if a file is still wanted
+        if tyre not in TYRE_CHOICES:
+            self.errors["tyre"] = (
+                f"Non-linear tyre model: {tyre!r} is not known; choose one of: "
+                f"{', '.join(TYRE_CHOICES)}"
+            )
+            return None
+        if tyre != TYRE_FILE_CHOICE:
+            return tyre
+        if self.tyre_file is None:
+            self.errors.setdefault("tyre_file", NO_TYRE_FILE)
+            return None
+        if vehicle is not None:
+            try:
+                self.tyre_file.axle_tyres(vehicle)
+            except VdlabInputError as error:
+                self.errors["tyre_file_use"] = field_message("tyre_file", error)
+                return None
+        return self.tyre_file.tyre
 
     def _latest_of(self, *keys) -> str:
         for key in reversed(self.changed_since_run):
@@ -269,6 +326,8 @@ class CorneringSession:
         ignored = {"vehicle_file", "preset", GENERAL}
         if self.values.get("steer_kind") != "csv":
             ignored.add("steer_file")
+        if self.values.get("tyre") != TYRE_FILE_CHOICE or self.tyre_file is not None:
+            ignored.add("tyre_file")  # a bad new file: the one loaded before stays in use
         return {key: message for key, message in self.errors.items() if key not in ignored}
 
     def _check(self, function, key):
@@ -340,7 +399,10 @@ class CorneringSession:
         settings["speed"] = f"{format_number(self.number('speed'), 5)} {self.values['speed_unit']}"
         settings["end_time"] = f"{format_number(self.number('end_time'))} s"
         settings["sample_time"] = f"{format_number(self.number('sample_time'))} s"
-        settings["tyre"] = self.values["tyre"]
+        tyre = self.values["tyre"]
+        settings["tyre"] = (
+            self.tyre_file.label if tyre == TYRE_FILE_CHOICE and self.tyre_file else tyre
+        )
         return settings
 
     # ------------------------------------------------------------ calculation
@@ -402,7 +464,7 @@ class CorneringSession:
         """Show why a run failed at its field; the last good run stays on the page."""
         unit = self.values["speed_unit"]
         if isinstance(error, RunTimeout):
-            field = self._latest_of(*FIELD_SPECS, "steer_file", "tyre") if (
+            field = self._latest_of(*FIELD_SPECS, "steer_file", "tyre_file", "tyre") if (
                 self.changed_since_run) else GENERAL  # fmt: skip
             if field in FIELD_SPECS:
                 shown = self.values.get(field)
