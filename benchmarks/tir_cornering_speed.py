@@ -11,6 +11,15 @@ samples (2 deg, 0.5 Hz sine and 2 deg step) by :func:`vdlab.cornering.simulate` 
 and the ratio to the Dugoff run (target: within 3x). Timings are minima over
 interleaved rounds, ratios the median of the rounds' ratios with their range in brackets,
 because the machine may be shared.
+
+Where a step run's extra cost came from: not the integrator (the step takes as many
+DOP853 steps with either tyre, about 42, against some 250 for the sine) nor the tyre law in
+the right-hand side (a few hundred evaluations), but the work per output sample and per
+run, which the cheap Dugoff step run (about 1.5-2.5 ms) does not hide: the axle force
+evaluated in bulk at the 10,001 samples (numpy's scalar float64 ``sin`` and a masked
+pick of the curvature: 2.7 of 7.4 ms; now the half-angle tangent and an exact 0/1
+multiplication, about half that), and, for a path, parsing the file at every run (about
+4 ms; now parsed again only when its text changed).
 """
 
 from __future__ import annotations

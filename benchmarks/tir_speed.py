@@ -3,6 +3,11 @@
 Target: under 5 ms for the 10,000 points (Fx, Fy, Mx, My, Mz). Baseline run side by side
 in the same process: the same combined Fx and Fy written in plain numpy (vectorised
 array operations, no moments). Run: ``uv run python benchmarks/tir_speed.py``.
+
+The API path is the numpy evaluation of the kernels' equations (``mf_kernels.
+tyre_forces_numpy``); the numba loop over points (``evaluate_points``, libm's scalar
+transcendental functions, one point at a time) is printed for comparison: simulation
+loops call the kernels one point at a time, where numpy cannot help.
 """
 
 from __future__ import annotations

@@ -320,7 +320,10 @@ def advance(
             landing = t + h >= target - LANDING_TOLERANCE * h
             if landing:
                 h = target - t
-            _stages(system, t, h, y, k, a, c, 1, stages + 1, work, rates)
+            # np.int64(1), not the literal 1: numba specialises a callee on a literal
+            # argument, and this call and the dense output's below would then compile two
+            # copies of the stage loop, each with the model's right-hand side inlined.
+            _stages(system, t, h, y, k, a, c, np.int64(1), stages + 1, work, rates)
             counters[EVALUATIONS] += stages
             for i in range(n):
                 y_new[i] = work[i]
