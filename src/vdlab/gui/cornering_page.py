@@ -131,8 +131,7 @@ class CorneringPage(LabPage):
             css_classes=["upload-tyre"],
         )  # fmt: skip
         self.tyre_file_status = pn.pane.HTML("", styles={"color": MUTED_COLOUR,
-                                                         "font-size": "13px"},
-                                             css_classes=["vdlab-tyre-file-status"])  # fmt: skip
+                                                         "font-size": "13px"})  # fmt: skip
         self.tyre_file_error = file_error_pane()
         self.calculate = pn.widgets.Button(
             label="Calculate", color="primary", sizing_mode="stretch_width", height=40
@@ -411,7 +410,10 @@ class CorneringPage(LabPage):
             self.steer_file_status.object = f"Loaded: {html.escape(self.state.steer_file_name)}"
         show_error(self.general_error, errors.get(GENERAL) or errors.get("tyre"))
         show_error(self.tyre_file_error, errors.get("tyre_file_use") or errors.get("tyre_file"))
-        self.tyre_file_status.object = html.escape(self.state.tyre_file_status())
+        status = self.state.tyre_file_status()
+        self.tyre_file_status.object = (
+            f'<span class="vdlab-tyre-file-status">{html.escape(status)}</span>' if status else ""
+        )
         vehicle_bad = any(spec.key in errors for spec in VEHICLE_FIELDS)
         self.vehicle_download.disabled = vehicle_bad
         self.export_csv.disabled = self.state.last_inputs is None
