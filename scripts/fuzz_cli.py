@@ -241,8 +241,10 @@ def option_kind(command: str, action) -> str:
     if dest in FIXTURE_OF_DEST:
         return "input-file"
     metavar = str(action.metavar or "")
-    if metavar == "DIR" and command != "gui" and command != "report":
-        return "folder"  # written into (created if missing); gui/report read theirs
+    if metavar == "DIR" and command != "report":
+        return "folder"  # written into (created if missing); report only reads its own
+    if dest in FREE_TEXT_DESTS:
+        return "free-text"
     if action.type is Path or "PATH" in metavar or "FILE" in metavar:
         return (
             "output-file" if re.search(r"\b(write|save)", action.help or "", re.I) else "input-file"
@@ -291,6 +293,9 @@ def edge_values(valid_range) -> list[tuple[str, str]]:
     cases += [(repr(above), "error"), (repr(below), "error")]
     return cases
 
+
+FREE_TEXT_DESTS = ("allow_origin",)
+"""String options where most text is valid (a host name): only malformed text must fail."""
 
 FOLDER_CASES = (
     ("a new folder", "new-folder", "ok"),
@@ -373,6 +378,12 @@ def option_cases(command: str, action, per_option: int | None, timeout: float) -
         shown = value if shown is None else shown
         cases.append(Case(command, flag, shown, argv, expect, must_name or names, timeout))
 
+    if kind == "free-text":
+        for value in ("lab.example.org", "lab.example.org:8443"):
+            add(value, "ok")
+        for value in ("", "a b", "host:99999", "1,,2", "1:2:0"):
+            add(value, "error")
+        return cases
     if kind == "folder":  # any name is a folder name; what can go wrong is the file system
         for description, path, expect in FOLDER_CASES:
             add(path, expect, shown=description, must_name=names + ([path] if path else []))

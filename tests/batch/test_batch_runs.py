@@ -233,3 +233,16 @@ def test_a_file_without_a_lab_column_or_default_is_refused_before_any_run(tmp_pa
         run_batch_file(path)
     table = run_batch_file(path, lab="cornering")  # a default lab makes it runnable
     assert list(table["error"].isna()) == [True, True]
+
+
+@pytest.mark.parametrize("option", ["--save-runs", "--cache"])
+def test_an_empty_folder_name_is_refused(option, capsys, tmp_path):
+    path = tmp_path / "runs.csv"
+    path.write_text("lab,speed\ncornering,20\n")
+    # Path("") would be the current folder: the runs' files would land where the user stands
+    try:
+        status = main(["batch", str(path), f"{option}="])
+    except SystemExit as stop:
+        status = stop.code
+    err = capsys.readouterr().err
+    assert status == 2 and option in err and err.count("\n") == 1

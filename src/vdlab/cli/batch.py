@@ -12,7 +12,7 @@ import json
 import sys
 import time
 
-from vdlab.cli._common import is_stdout
+from vdlab.cli._common import folder_path, is_stdout
 
 PARAMETER_FLAGS = {"file": "FILE"}
 """API parameter -> what the user typed, where it is not an option's destination."""
@@ -70,10 +70,10 @@ def add_parser(subparsers) -> None:
                         help="the table's format, whatever the suffix")  # fmt: skip
     parser.add_argument("--lab", default=None, metavar="NAME",
                         help=f"the lab of rows without a lab cell ({', '.join(lab_names())})")  # fmt: skip
-    parser.add_argument("--save-runs", metavar="DIR", default=None,
+    parser.add_argument("--save-runs", metavar="DIR", type=folder_path, default=None,
                         help="keep each run's time series as its own CSV in DIR (created if "
                         "missing; column series_file names it)")  # fmt: skip
-    parser.add_argument("--cache", metavar="DIR", default=None,
+    parser.add_argument("--cache", metavar="DIR", type=folder_path, default=None,
                         help="keep each finished run in DIR and read a run made before from "
                         "it instead of running it again: an interrupted or extended batch "
                         "resumes (created if missing)")  # fmt: skip
