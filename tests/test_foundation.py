@@ -73,8 +73,9 @@ def test_paths_missing_folder_and_writable(tmp_path):
         writable_output("csv", tmp_path)
     with pytest.raises(InputFileError, match="does not exist"):
         writable_output("csv", tmp_path / "no" / "out.csv")
-    with pytest.raises(InputFileError, match="not a file path"):
-        writable_output("csv", "")
+    for blank in ("", " ", "\t"):  # blanks only: a typing slip, not a name
+        with pytest.raises(InputFileError, match="not a file path"):
+            writable_output("csv", blank)
     binary = tmp_path / "b.bin"
     binary.write_bytes(b"\xff\xfe\x00\x81")
     with pytest.raises(InputFileError, match="not UTF-8"):

@@ -86,7 +86,8 @@ def writable_output(parameter: str, path) -> Path:
     permission; an existing file is overwritten.
     """
     text = str(path)
-    if not text or "\x00" in text:
+    # a name of blanks only is a typing slip, not a file anyone would look for
+    if not text.strip() or "\x00" in text:
         raise InputFileError(f"{parameter} = {text!r} is not a file path", parameter, text)
     path = Path(path)
     if path.is_dir():
