@@ -116,7 +116,15 @@ STATE_ACCELERATION_ROW = 2
 STATE_TRIP_PRESSURE_ROW = 3  # chamber pressure when the wheel last became unstable [Pa]
 STATE_PULSE_TARGET_ROW = 4  # the pressure the current build pulse may reach [Pa]
 STATE_PREVIOUS_PRESSURE_ROW = 5  # chamber pressure at the previous cycle [Pa]
-N_STATE_VALUE_ROWS = 6
+STATE_PREDICTED_PRESSURE_ROW = 6  # the pressure when a command given now takes effect [Pa]
+N_STATE_VALUE_ROWS = 7
+
+# a wheel's request before its modulator combines the two of its pair, in the order of
+# how much they reduce the pressure (select-low takes the larger, select-high the smaller)
+REQUEST_BUILD = 0
+REQUEST_PULSED = 1  # build in small steps (the modulator times the steps)
+REQUEST_HOLD = 2
+REQUEST_RELEASE = 3
 
 # the reference-speed estimator's state: entries of ``reference``
 REFERENCE_SPEED = 0
@@ -241,17 +249,13 @@ def correct_reference(time, regrip_speed, reference, ecu, plausible):
 
 
 @njit(cache=True)
-def wheel_logic(
-    phase, seen_plus, pulse_count, accel, slip, dec, acc, strong, lam1, lam2, n_on, n_off,
-    rebuild,
-):  # fmt: skip
+def wheel_logic(phase, seen_plus, pulse_count, accel, slip, dec, acc, strong, lam1, lam2):
     """One ECU decision for one wheel (the table of the module docstring).
 
     ``dec`` is the (negative) ``-a`` threshold, ``acc`` and ``strong`` ``+a`` and ``+A``
-    [m/s²]; ``lam1``, ``lam2`` the slip thresholds in force [-]; ``rebuild``: whether the
-    chamber is still below the fast re-application level (pulsed build then builds
-    continuously).
-    Returns (phase, seen_plus, pulse_count, valve request, event).
+    [m/s²]; ``lam1``, ``lam2`` the slip thresholds in force [-].
+    Returns (phase, seen_plus, pulse_count, request, event); the request is one of the
+    ``REQUEST_*`` codes (a pulsed build is timed per modulator, :func:`pulsed_valve`).
     """
     event = 0
     if phase != PHASE_RELEASE and slip > lam2:
@@ -295,18 +299,58 @@ def wheel_logic(
         if accel < dec:
             phase = PHASE_RELEASE
     if phase == PHASE_BUILD or phase == PHASE_BUILD_STRONG:
-        request = BUILD
+        request = REQUEST_BUILD
     elif phase == PHASE_RELEASE:
-        request = RELEASE
+        request = REQUEST_RELEASE
     elif phase == PHASE_BUILD_PULSED:
-        if rebuild:
-            request = BUILD
-        else:
-            request = BUILD if pulse_count % (n_on + n_off) < n_on else HOLD
-            pulse_count += 1
+        request = REQUEST_PULSED
     else:
-        request = HOLD
+        request = REQUEST_HOLD
     return phase, seen_plus, pulse_count, request, event
+
+
+SELECT_LOW = 0  # the codes of layout.SELECT_CODES
+SELECT_HIGH = 1
+SELECT_INDIVIDUAL = 2
+
+
+@njit(cache=True)
+def _valve(request, i, chamber_pressure, wheel_codes, wheel_values, v_ref, ecu, ecu_codes):
+    """The valve code (build, hold, release) of a channel whose request (``REQUEST_*``) is
+    governed by wheel ``i``; a pulsed build is timed with that wheel's pulse count.
+
+    Pulsed build: while the predicted chamber pressure is below ``rebuild_fraction`` of
+    the pressure at which the wheel last became unstable, build at once; above it, build
+    ``n_on`` cycles and hold ``n_off``, each step raising the pressure by at most
+    ``pulse_pressure_step`` of that pressure (small steps whatever the supply pressure and
+    the wheel's load); below ``hold_speed``, hold.
+    """
+    if request == REQUEST_BUILD:
+        return BUILD
+    if request == REQUEST_HOLD:
+        return HOLD
+    if request == REQUEST_RELEASE:
+        return RELEASE
+    trip = wheel_values[STATE_TRIP_PRESSURE_ROW, i]
+    predicted = wheel_values[STATE_PREDICTED_PRESSURE_ROW, i]
+    if predicted < ecu[ECU_REBUILD_FRACTION] * trip:
+        return BUILD
+    period = ecu_codes[ECU_CODE_PULSE_BUILD_CYCLES] + ecu_codes[ECU_CODE_PULSE_HOLD_CYCLES]
+    count = wheel_codes[STATE_PULSE_COUNT_ROW, i]
+    if count % period == 0:
+        wheel_values[STATE_PULSE_TARGET_ROW, i] = (
+            chamber_pressure[i] + ecu[ECU_PULSE_PRESSURE_STEP] * trip
+        )
+    valve = BUILD if count % period < ecu_codes[ECU_CODE_PULSE_BUILD_CYCLES] else HOLD
+    wheel_codes[STATE_PULSE_COUNT_ROW, i] = count + 1
+    if trip > 0.0 and predicted >= wheel_values[STATE_PULSE_TARGET_ROW, i]:
+        valve = HOLD
+    if v_ref < ecu[ECU_HOLD_SPEED]:
+        # near standstill the slip mode is faster than any valve: a wheel locks within
+        # milliseconds of its brake exceeding its grip; hold the pressure below the one
+        # that last tripped the ECU instead of probing upwards
+        valve = HOLD
+    return valve
 
 
 @njit(cache=True)
@@ -398,20 +442,14 @@ def ecu_cycle(
     slip_offset = ecu[ECU_SLIP_SPEED_DIFFERENCE] / den
     lam1 = ecu[ECU_SLIP_THRESHOLD] + slip_offset
     lam2 = ecu[ECU_DEEP_SLIP_THRESHOLD] + slip_offset
-    n_on = ecu_codes[ECU_CODE_PULSE_BUILD_CYCLES]
-    n_off = ecu_codes[ECU_CODE_PULSE_HOLD_CYCLES]
-    rebuild_fraction = ecu[ECU_REBUILD_FRACTION]
-    pulse_step = ecu[ECU_PULSE_PRESSURE_STEP]
-    hold_speed = ecu[ECU_HOLD_SPEED]
     delay = ecu_codes[ECU_CODE_DELAY_CYCLES]
     for i in range(n):
         before = wheel_codes[STATE_PHASE_ROW, i]
-        trip = wheel_values[STATE_TRIP_PRESSURE_ROW, i]
         # the chamber pressure when a command given now reaches the valve: the commands
         # already on their way keep changing it at the last cycle's rate
         rise = max(chamber_pressure[i] - wheel_values[STATE_PREVIOUS_PRESSURE_ROW, i], 0.0)
         wheel_values[STATE_PREVIOUS_PRESSURE_ROW, i] = chamber_pressure[i]
-        predicted = chamber_pressure[i] + rise * delay
+        wheel_values[STATE_PREDICTED_PRESSURE_ROW, i] = chamber_pressure[i] + rise * delay
         phase, seen, count, request, event = wheel_logic(
             before,
             wheel_codes[STATE_SEEN_PLUS_ROW, i],
@@ -423,22 +461,7 @@ def ecu_cycle(
             ecu[ECU_STRONG_ACCELERATION_THRESHOLD],
             lam1,
             lam2,
-            n_on,
-            n_off,
-            predicted < rebuild_fraction * trip,
         )
-        if phase == PHASE_BUILD_PULSED and not predicted < rebuild_fraction * trip:
-            # a pulse raises the pressure by at most a step of the trip pressure: small
-            # steps whatever the supply pressure and the wheel's load
-            if (count - 1) % (n_on + n_off) == 0:
-                wheel_values[STATE_PULSE_TARGET_ROW, i] = chamber_pressure[i] + pulse_step * trip
-            if trip > 0.0 and predicted >= wheel_values[STATE_PULSE_TARGET_ROW, i]:
-                request = HOLD
-            if v_ref < hold_speed:
-                # near standstill the slip mode is faster than any valve: a wheel locks
-                # within milliseconds of its brake exceeding its grip; hold the pressure
-                # below the one that last tripped the ECU instead of probing upwards
-                request = HOLD
         building = before == PHASE_BUILD or before == PHASE_BUILD_PULSED
         if building and (phase == PHASE_HOLD_DECEL or phase == PHASE_RELEASE):
             # the wheel became unstable at this pressure: the next re-application
@@ -452,11 +475,31 @@ def ecu_cycle(
         a = MODULATOR_WHEEL_INDICES[m][0]
         b = MODULATOR_WHEEL_INDICES[m][1]
         select = ecu_codes[ECU_CODE_SELECT_MA + m]
-        if select == 0:
-            common = max(requests[a], requests[b])
-        elif select == 1:
-            common = min(requests[a], requests[b])
-        else:
+        if select == SELECT_INDIVIDUAL:
+            for i in (a, b):
+                requests[i] = _valve(requests[i], i, chamber_pressure, wheel_codes, wheel_values,
+                                     v_ref, ecu, ecu_codes)  # fmt: skip
             continue
-        requests[a] = common
-        requests[b] = common
+        if select == SELECT_LOW:
+            common = max(requests[a], requests[b])
+        else:
+            common = min(requests[a], requests[b])
+        # the wheel whose request the modulator follows times the pair's pulses (when both
+        # build in steps: the one that became unstable at the lower pressure under
+        # select-low, the higher under select-high); the other keeps in step with it
+        governing = a if requests[a] == common else b
+        if requests[a] == common and requests[b] == common:
+            lower = (
+                wheel_values[STATE_TRIP_PRESSURE_ROW, b] < wheel_values[STATE_TRIP_PRESSURE_ROW, a]
+            )
+            if lower == (select == SELECT_LOW):
+                governing = b
+        other = b if governing == a else a
+        valve = _valve(common, governing, chamber_pressure, wheel_codes, wheel_values, v_ref, ecu,
+                       ecu_codes)  # fmt: skip
+        wheel_codes[STATE_PULSE_COUNT_ROW, other] = wheel_codes[STATE_PULSE_COUNT_ROW, governing]
+        wheel_values[STATE_PULSE_TARGET_ROW, other] = wheel_values[
+            STATE_PULSE_TARGET_ROW, governing
+        ]
+        requests[a] = valve
+        requests[b] = valve
