@@ -1,7 +1,10 @@
 """ABS lab: the envelope requirements over the whole rig grid, and the heat map's speed.
 
-Run with ``uv run python benchmarks/abs_envelope.py`` (about half an hour on a shared
-two-core machine; ``--quick`` runs a tenth of the grid). For every surface with
+Run with ``uv run python benchmarks/abs_envelope.py`` (about an hour and a half on a
+shared two-core machine, most of it on snow, whose stops last up to a minute of simulated
+time; ``--quick`` runs a tenth of the grid; ``--surfaces drum,snow`` limits the surfaces;
+``--skip-utilisation`` and ``--skip-heat-map`` leave out the last two parts;
+``--points FILE`` writes every point as a CSV row). For every surface with
 μ_peak > μ_locked, per-wheel loads 1000-5000 N (even, left/right 2:1, axle to axle 2:1),
 initial speeds 5-25 m/s, control pressures 2-8 bar and the three select modes (uneven
 loads only: with equal wheels the modes coincide), it runs ABS off and on and checks:
@@ -42,7 +45,7 @@ def pattern_loads(pattern: str, load: float) -> dict:
     return {label: load * (0.5 + 0.25 * (int(label[0]) - 1)) for label in WHEEL_LABELS}
 
 
-def grid(quick: bool):
+def grid(quick: bool, surfaces=SURFACES):
     loads = (1000.0, 2500.0, 4000.0, 5000.0) if not quick else (1000.0, 4000.0)
     speeds = (5.0, 10.0, 15.0, 20.0, 25.0) if not quick else (5.0, 14.0, 25.0)
     pressures = (2.0, 4.0, 6.0, 8.0) if not quick else (4.0, 8.0)
@@ -53,25 +56,46 @@ def grid(quick: bool):
     ]
     if quick:
         cases = [("even", "low"), ("left-right", "high"), ("axle", "individual"), ("axle", "low")]
-    return itertools.product(SURFACES, cases, loads, speeds, pressures)
+    return itertools.product(surfaces, cases, loads, speeds, pressures)
+
+
+def _surfaces(argv) -> tuple:
+    for k, arg in enumerate(argv):
+        if arg == "--surfaces":
+            names = tuple(argv[k + 1].split(","))
+            unknown = [name for name in names if name not in SURFACES]
+            if unknown:
+                raise SystemExit(f"--surfaces: unknown {unknown}; choose from {SURFACES}")
+            return names
+    return SURFACES
 
 
 def main() -> None:
     quick = "--quick" in sys.argv
+    surfaces = _surfaces(sys.argv)
     rig = load_preset("paper-rig").replace(end_time=200.0)
     worst = {}
     missing = 0
     count = 0
     cache: dict = {}
     start = time.perf_counter()
+    log = None
+    if "--points" in sys.argv:
+        # every point, one CSV row each, for the docs' tables
+        log = open(sys.argv[sys.argv.index("--points") + 1], "w")  # noqa: SIM115
+        print("surface,pattern,select,load,speed,pressure,lateness,epsilon,off_locks,longest_lock",
+              file=log)  # fmt: skip
     print("points missing a requirement:")
-    for name, (pattern, select), load, speed, pressure in grid(quick):
+    for name, (pattern, select), load, speed, pressure in grid(quick, surfaces):
         point_rig = apply_conditions(
             rig, surface=name, select=select, rear_select=select, initial_speed=speed,
             control_pressure=pressure * 1e5, wheel_loads=pattern_loads(pattern, load),
         )  # fmt: skip
         point = EnvelopePoint(x=load, y=pressure, **evaluate_point(point_rig, cache))
         count += 1
+        if log is not None:
+            print(name, pattern, select, load, speed, pressure, point.lateness, point.epsilon,
+                  point.abs_off_locks, point.longest_lock, sep=",", file=log, flush=True)  # fmt: skip
         tag = f"{name:17s} {pattern:10s} {select:10s} F={load:5.0f} N v0={speed:4.1f} p={pressure:3.1f}"
         for key, value in (
             ("lateness", point.lateness),
@@ -94,14 +118,24 @@ def main() -> None:
     elapsed = time.perf_counter() - start
     print(f"\n{count} points, {missing} missing a requirement, {elapsed:.0f} s")
     print("worst point of each requirement:")
-    print(f"  not later (at most 1):        {worst['lateness'][0]:7.3f}  {worst['lateness'][1]}")
-    print(f"  epsilon (at least 0.80):      {worst['epsilon'][0]:7.3f}  {worst['epsilon'][1]}")
-    print(f"  longest lock (at most 0.1 s): {worst['longest_lock'][0]:7.3f}  "
-          f"{worst['longest_lock'][1]}")  # fmt: skip
+    for key, label in (
+        ("lateness", "not later (at most 1):       "),
+        ("epsilon", "epsilon (at least 0.80):     "),
+        ("longest_lock", "longest lock (at most 0.1 s):"),
+    ):
+        if key in worst:
+            print(f"  {label} {worst[key][0]:7.3f}  {worst[key][1]}")
 
+    if "--skip-utilisation" not in sys.argv:
+        _utilisation_table(rig, surfaces)
+    if "--skip-heat-map" not in sys.argv:
+        _heat_map_time(rig)
+
+
+def _utilisation_table(rig, surfaces) -> None:
     print("\nadhesion utilisation, 14 m/s (R13's 50 km/h), 8 bar, equal loads")
     print(f"  {'surface':17s} {'load [N]':>8s} {'k_peak':>7s} {'z_abs':>7s} {'epsilon':>8s}")
-    for name in SURFACES:
+    for name in surfaces:
         for load in (2500.0, 4000.0):
             result = adhesion_utilisation(
                 apply_conditions(
@@ -111,6 +145,8 @@ def main() -> None:
             print(f"  {name:17s} {load:8.0f} {result.k_peak:7.4f} {result.z_abs:7.4f} "
                   f"{result.epsilon:8.4f}")  # fmt: skip
 
+
+def _heat_map_time(rig) -> None:
     one = apply_conditions(rig, end_time=20.0)
     started = time.perf_counter()
     evaluate_point(one, {})

@@ -40,9 +40,12 @@ def test_the_reference_follows_the_drum(paper_rig, surface):
     # The estimate follows the fastest wheel while one builds pressure: with six equal
     # wheels every one runs near the friction peak, so the estimate can sit below the drum
     # speed by up to the peak's slip (0.12 on the drum, 0.17 on dry asphalt). Measured
-    # above 2 m/s: at most 0.105, 0.178, 0.074, 0.028; bound: the peak slip + 0.03. (The
-    # reference limited to 7 m/s² it replaces ran 20-30 % above the drum at 4000 N.)
-    moving = r.vehicle_speed > 2.0
+    # above 2.5 m/s; bound: the peak slip + 0.03. (The reference limited to 7 m/s² it
+    # replaces ran 20-30 % above the drum at 4000 N.) Below, at the end of the stop where
+    # the ECU holds instead of building (hold_speed 2 m/s), the estimate follows the
+    # re-applied wheels down and sits up to 0.2 below the drum on the drum surface
+    # (docs/abs.md).
+    moving = r.vehicle_speed > 2.5
     error = np.abs(r.reference_speed[moving] - r.vehicle_speed[moving]) / r.vehicle_speed[moving]
     assert error.max() <= r.parameters.friction.peak()[0] + 0.03
 

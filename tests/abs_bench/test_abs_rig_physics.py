@@ -124,8 +124,10 @@ def test_no_wheel_stays_locked_with_abs_on(paper_rig, select):
         assert np.all(fraction < 0.1)
 
 
-def _select_runs(rig, surface):
+def _select_runs(rig, surface, select_low_slip_limit=None):
     # MC serves 1l and 2l; 1l is light (1500 N against 2500 N)
+    if select_low_slip_limit is not None:
+        rig = rig.replace(ecu__select_low_slip_limit=select_low_slip_limit)
     return {
         select: simulate(
             apply_conditions(
@@ -148,8 +150,10 @@ def test_select_high_lets_the_light_wheel_lock_and_shortens_the_stop_on_asphalt(
 
 def test_select_high_loses_on_the_drum_where_a_locked_wheel_has_little_friction(paper_rig):
     # On the calibrated drum surface mu(1)/mu_max = 0.15/0.871: the locked light wheel loses
-    # more than the heavy one gains, so select-high stops later than select-low there.
-    runs = _select_runs(paper_rig, "drum")
+    # more than the heavy one gains, so select-high stops later than pure select-low there
+    # (the modified select-low of the preset lets the light wheel slip deeper, 0.2 + 0.3 m/s
+    # / v_ref, and comes out level with select-high: 20.15 m against 20.00 m).
+    runs = _select_runs(paper_rig, "drum", select_low_slip_limit=0.0)
     assert runs["high"].wheel("1l").locked_time > 10 * runs["low"].wheel("1l").locked_time
     assert runs["high"].stopping_distance > runs["low"].stopping_distance
     assert runs["individual"].stopping_distance < runs["low"].stopping_distance

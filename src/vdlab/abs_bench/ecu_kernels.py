@@ -86,6 +86,7 @@ from vdlab.abs_bench.packing import (
     ECU_PULSE_PRESSURE_STEP,
     ECU_REBUILD_FRACTION,
     ECU_REFERENCE_DECELERATION_LIMIT,
+    ECU_SELECT_LOW_SLIP_LIMIT,
     ECU_SLIP_RATE_THRESHOLD,
     ECU_SLIP_SPEED_DIFFERENCE,
     ECU_SLIP_SPEED_FLOOR,
@@ -107,7 +108,8 @@ STATE_SEEN_PLUS_ROW = 1  # +a exceeded since the release (0/1)
 STATE_PULSE_COUNT_ROW = 2
 STATE_REQUEST_ROW = 3  # the valve request after the modulator's selection
 STATE_RECOVERING_ROW = 4  # 1 from an acceleration above +a until the wheel re-grips
-N_STATE_CODE_ROWS = 5
+STATE_BEYOND_LIMIT_ROW = 5  # 1 from a slip beyond the select-low limit until the wheel re-grips
+N_STATE_CODE_ROWS = 6
 
 # per-wheel float state: rows of ``wheel_values``
 STATE_PREVIOUS_SPEED_ROW = 0
@@ -165,6 +167,17 @@ def plausible_deceleration(chamber_pressure, pushout, accelerations, ecu, ecu_wh
 
 
 @njit(cache=True)
+def deceleration_threshold(slope, v_ref, ecu):
+    """The ``-a`` threshold in force, as a positive deceleration [m/s²]: the larger of
+    ``deceleration_threshold`` and the estimated vehicle deceleration ``slope`` +
+    ``deceleration_margin`` + ``slip_rate_threshold`` × ``v_ref``."""
+    return max(
+        ecu[ECU_DECELERATION_THRESHOLD],
+        slope + ecu[ECU_DECELERATION_MARGIN] + ecu[ECU_SLIP_RATE_THRESHOLD] * v_ref,
+    )
+
+
+@njit(cache=True)
 def _clamp(value, low, high):
     return min(max(value, low), high)
 
@@ -184,16 +197,22 @@ def update_reference(time, wheel_speeds, accelerations, phases, plausible, refer
     high = max(min(ecu[ECU_REFERENCE_DECELERATION_LIMIT], plausible), low)
     memory = reference[REFERENCE_SLOPE]
     slope = _clamp(memory, low, high)
-    # during the first build-up a following wheel decelerates faster than the drums by its
-    # growing slip, v ds/dt: the same allowance as in -a
+    # while the pressure builds (the first build-up and every quick re-application after a
+    # re-grip) a following wheel decelerates faster than the drums by its growing slip,
+    # v ds/dt: the same allowance as in -a
     initial_limit = high + ecu[ECU_SLIP_RATE_THRESHOLD] * reference[REFERENCE_SPEED]
-    follow_limit = high
+    # ... and never faster than the -a threshold: a wheel decelerating harder is unstable
+    # by the ECU's own rule (on low μ the brakes' plausible bound is far above the grip, and
+    # a wheel running into lock within a cycle would drag the reference down with it)
+    initial_limit = min(
+        initial_limit, deceleration_threshold(max(memory, 0.0), reference[REFERENCE_SPEED], ecu)
+    )
     u_max = 0.0
     stable = -1
     for i in range(wheel_speeds.size):
         u_max = max(u_max, wheel_speeds[i])
         steady = phases[i] == PHASE_BUILD or phases[i] == PHASE_BUILD_PULSED
-        limit = initial_limit if phases[i] == PHASE_BUILD else follow_limit
+        limit = initial_limit
         if steady and -accelerations[i] <= limit:
             if stable < 0 or wheel_speeds[i] > wheel_speeds[stable]:
                 stable = i
@@ -204,7 +223,7 @@ def update_reference(time, wheel_speeds, accelerations, phases, plausible, refer
     if not supported and stable >= 0:
         # a wheel building pressure and decelerating plausibly follows the drum: so does
         # the reference, no faster than the follow limit
-        limit = initial_limit if phases[stable] == PHASE_BUILD else follow_limit
+        limit = initial_limit
         new = max(wheel_speeds[stable], v_ref - limit * cycle, u_max)
         supported = True
     if supported:
@@ -354,6 +373,30 @@ def _valve(request, i, chamber_pressure, wheel_codes, wheel_values, v_ref, ecu, 
 
 
 @njit(cache=True)
+def _modified_select_low(a, b, requests, wheel_codes, wheel_values, limit):
+    """The request of a select-low pair ``a``, ``b`` under modified select-low [40] [41].
+
+    The pair's pressure follows the better-gripping wheel (the smaller request) while the
+    other wheel's pseudo-slip stays below ``limit``: the wheel nearer to lock may run at a
+    deeper slip than its own cycle allows, so that the pressure stays above its limit and
+    the heavier or better-gripping wheel keeps its braking force. Once its slip passes the
+    limit, that wheel governs (pure select-low: the larger request) until it grips again
+    (its cycle returns to a build-up): it keeps turning, its slip bounded.
+    """
+    for i in (a, b):
+        if wheel_values[STATE_PSEUDO_SLIP_ROW, i] > limit:
+            wheel_codes[STATE_BEYOND_LIMIT_ROW, i] = 1
+        elif requests[i] <= REQUEST_PULSED:
+            wheel_codes[STATE_BEYOND_LIMIT_ROW, i] = 0
+    low = max(requests[a], requests[b])
+    if wheel_codes[STATE_BEYOND_LIMIT_ROW, a] == 1 or wheel_codes[STATE_BEYOND_LIMIT_ROW, b] == 1:
+        return low
+    # within the limit the unstable wheel's reduction becomes a hold: the pressure stays
+    # where it was, above that wheel's limit
+    return max(min(requests[a], requests[b]), min(low, REQUEST_HOLD))
+
+
+@njit(cache=True)
 def ecu_cycle(
     time,
     wheel_speeds,
@@ -412,7 +455,10 @@ def ecu_cycle(
                 wheel_codes[STATE_RECOVERING_ROW, i] = 1
             elif wheel_codes[STATE_RECOVERING_ROW, i] == 1:
                 wheel_codes[STATE_RECOVERING_ROW, i] = 0
-                correct_reference(time, wheel_speeds[i], reference, ecu, plausible)
+                # below the hold speed a wheel spins up and locks again within a cycle or
+                # two: the end of its re-acceleration says nothing about the drums
+                if reference[REFERENCE_SPEED] > ecu[ECU_HOLD_SPEED]:
+                    correct_reference(time, wheel_speeds[i], reference, ecu, plausible)
         # a wheel without brake torque whose acceleration has died out rolls freely: it
         # runs at the drum speed, as a fifth wheel would
         for i in range(n):
@@ -428,20 +474,25 @@ def ecu_cycle(
     for i in range(n):
         wheel_values[STATE_PSEUDO_SLIP_ROW, i] = (v_ref - wheel_speeds[i]) / den
     requests = wheel_codes[STATE_REQUEST_ROW]
-    if ecu_codes[ECU_CODE_ENABLED] == 0 or v_ref < ecu[ECU_CUTOUT_SPEED]:
+    # an extrapolated reference (every wheel below it, locked or slipping) does not prove
+    # the drums slow: the ECU cuts out once a wheel confirms the low speed (an
+    # extrapolation reaching zero is confirmed by any wheel)
+    confirmed = reference[REFERENCE_EXTRAPOLATING] == 0.0
+    if ecu_codes[ECU_CODE_ENABLED] == 0 or (v_ref < ecu[ECU_CUTOUT_SPEED] and confirmed):
         for i in range(n):
             wheel_codes[STATE_PHASE_ROW, i] = PHASE_BUILD
             requests[i] = BUILD
         return
-    dec = -max(
-        ecu[ECU_DECELERATION_THRESHOLD],
-        max(reference[REFERENCE_SLOPE], 0.0)
-        + ecu[ECU_DECELERATION_MARGIN]
-        + ecu[ECU_SLIP_RATE_THRESHOLD] * v_ref,
-    )
+    dec = -deceleration_threshold(max(reference[REFERENCE_SLOPE], 0.0), v_ref, ecu)
     slip_offset = ecu[ECU_SLIP_SPEED_DIFFERENCE] / den
-    lam1 = ecu[ECU_SLIP_THRESHOLD] + slip_offset
-    lam2 = ecu[ECU_DEEP_SLIP_THRESHOLD] + slip_offset
+    # the speed difference keeps the estimate's error from reading as slip at walking
+    # pace, but never lifts a threshold past half way to lock: below about 1 m/s it would
+    # otherwise exceed 1, and a stopped wheel would read as gripping
+    lam1 = min(ecu[ECU_SLIP_THRESHOLD] + slip_offset, 0.5 * (1.0 + ecu[ECU_SLIP_THRESHOLD]))
+    lam2 = min(
+        ecu[ECU_DEEP_SLIP_THRESHOLD] + slip_offset, 0.5 * (1.0 + ecu[ECU_DEEP_SLIP_THRESHOLD])
+    )
+    select_limit = ecu[ECU_SELECT_LOW_SLIP_LIMIT]
     delay = ecu_codes[ECU_CODE_DELAY_CYCLES]
     for i in range(n):
         before = wheel_codes[STATE_PHASE_ROW, i]
@@ -482,6 +533,9 @@ def ecu_cycle(
             continue
         if select == SELECT_LOW:
             common = max(requests[a], requests[b])
+            if select_limit > 0.0:
+                common = _modified_select_low(a, b, requests, wheel_codes, wheel_values,
+                                              select_limit + slip_offset)  # fmt: skip
         else:
             common = min(requests[a], requests[b])
         # the wheel whose request the modulator follows times the pair's pulses (when both

@@ -86,7 +86,8 @@ ECU_REBUILD_FRACTION = 14
 ECU_SLIP_RATE_THRESHOLD = 15
 ECU_PULSE_PRESSURE_STEP = 16
 ECU_HOLD_SPEED = 17
-N_ECU = 18
+ECU_SELECT_LOW_SLIP_LIMIT = 18
+N_ECU = 19
 ECU_BRAKE_DECELERATION_ROW = 0  # per wheel: brake gain / (radius × mass) [m/s² per Pa]
 ECU_INERTIA_DECELERATION_ROW = 1  # per wheel: inertia / (radius² × mass) [-]
 N_ECU_WHEEL_ROWS = 2
@@ -228,6 +229,7 @@ def pack_rig(parameters, end_speed: float | None = None) -> dict:
     values[ECU_SLIP_RATE_THRESHOLD] = ecu.slip_rate_threshold
     values[ECU_PULSE_PRESSURE_STEP] = ecu.pulse_pressure_step
     values[ECU_HOLD_SPEED] = ecu.hold_speed
+    values[ECU_SELECT_LOW_SLIP_LIMIT] = ecu.select_low_slip_limit
     values[ECU_DRAG_DECELERATION] = p.drag_torque / (p.drum_radius * p.equivalent_mass)
     # the ECU's calibration: what a pascal of chamber pressure and a m/s² of wheel
     # acceleration mean for the vehicle's deceleration (an EBS knows its brakes)

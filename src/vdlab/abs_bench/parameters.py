@@ -181,6 +181,12 @@ class EcuParameters:
         Below this reference speed the ECU holds the pressure after a cycle instead of
         building further [m/s]: near standstill a wheel locks within milliseconds of its
         brake exceeding its grip, faster than any valve.
+    select_low_slip_limit : float
+        Modified select-low (``select``/``rear_select`` = ``low``): a pair's pressure
+        follows its better-gripping wheel while the other's pseudo-slip stays below this
+        limit (plus ``slip_speed_difference / v_ref``), and the wheel nearer to lock
+        governs from the moment it passes it until it grips again [-]; 0: pure select-low
+        (the wheel nearer to lock always governs).
     """
 
     enabled: bool = True
@@ -205,6 +211,7 @@ class EcuParameters:
     slip_rate_threshold: float = 1.2
     pulse_pressure_step: float = 0.04
     hold_speed: float = 2.0
+    select_low_slip_limit: float = 0.2
 
     def __post_init__(self):
         if not isinstance(self.enabled, bool):

@@ -144,6 +144,9 @@ ECU_RANGES = {
            reason="largest rise per build pulse, as a fraction of the last trip pressure"),
         _R("hold_speed", 0.0, 10.0, "m/s",
            reason="below it the ECU holds instead of probing upwards"),
+        _R("select_low_slip_limit", 0.0, 1.0, "", high_inclusive=False,
+           reason="modified select-low: the deepest slip of the wheel nearer to lock before "
+           "it governs its pair (0: pure select-low); a slip ratio below lock"),
     )
 }  # fmt: skip
 
