@@ -86,6 +86,7 @@ from vdlab.abs_bench.packing import (
     ECU_PULSE_PRESSURE_STEP,
     ECU_REBUILD_FRACTION,
     ECU_REFERENCE_DECELERATION_LIMIT,
+    ECU_SELECT_LOW_SLIP_LIMIT,
     ECU_SLIP_RATE_THRESHOLD,
     ECU_SLIP_SPEED_DIFFERENCE,
     ECU_SLIP_SPEED_FLOOR,
@@ -107,7 +108,8 @@ STATE_SEEN_PLUS_ROW = 1  # +a exceeded since the release (0/1)
 STATE_PULSE_COUNT_ROW = 2
 STATE_REQUEST_ROW = 3  # the valve request after the modulator's selection
 STATE_RECOVERING_ROW = 4  # 1 from an acceleration above +a until the wheel re-grips
-N_STATE_CODE_ROWS = 5
+STATE_BEYOND_LIMIT_ROW = 5  # 1 from a slip beyond the select-low limit until the wheel re-grips
+N_STATE_CODE_ROWS = 6
 
 # per-wheel float state: rows of ``wheel_values``
 STATE_PREVIOUS_SPEED_ROW = 0
@@ -116,7 +118,15 @@ STATE_ACCELERATION_ROW = 2
 STATE_TRIP_PRESSURE_ROW = 3  # chamber pressure when the wheel last became unstable [Pa]
 STATE_PULSE_TARGET_ROW = 4  # the pressure the current build pulse may reach [Pa]
 STATE_PREVIOUS_PRESSURE_ROW = 5  # chamber pressure at the previous cycle [Pa]
-N_STATE_VALUE_ROWS = 6
+STATE_PREDICTED_PRESSURE_ROW = 6  # the pressure when a command given now takes effect [Pa]
+N_STATE_VALUE_ROWS = 7
+
+# a wheel's request before its modulator combines the two of its pair, in the order of
+# how much they reduce the pressure (select-low takes the larger, select-high the smaller)
+REQUEST_BUILD = 0
+REQUEST_PULSED = 1  # build in small steps (the modulator times the steps)
+REQUEST_HOLD = 2
+REQUEST_RELEASE = 3
 
 # the reference-speed estimator's state: entries of ``reference``
 REFERENCE_SPEED = 0
@@ -157,6 +167,17 @@ def plausible_deceleration(chamber_pressure, pushout, accelerations, ecu, ecu_wh
 
 
 @njit(cache=True)
+def deceleration_threshold(slope, v_ref, ecu):
+    """The ``-a`` threshold in force, as a positive deceleration [m/s²]: the larger of
+    ``deceleration_threshold`` and the estimated vehicle deceleration ``slope`` +
+    ``deceleration_margin`` + ``slip_rate_threshold`` × ``v_ref``."""
+    return max(
+        ecu[ECU_DECELERATION_THRESHOLD],
+        slope + ecu[ECU_DECELERATION_MARGIN] + ecu[ECU_SLIP_RATE_THRESHOLD] * v_ref,
+    )
+
+
+@njit(cache=True)
 def _clamp(value, low, high):
     return min(max(value, low), high)
 
@@ -176,16 +197,22 @@ def update_reference(time, wheel_speeds, accelerations, phases, plausible, refer
     high = max(min(ecu[ECU_REFERENCE_DECELERATION_LIMIT], plausible), low)
     memory = reference[REFERENCE_SLOPE]
     slope = _clamp(memory, low, high)
-    # during the first build-up a following wheel decelerates faster than the drums by its
-    # growing slip, v ds/dt: the same allowance as in -a
+    # while the pressure builds (the first build-up and every quick re-application after a
+    # re-grip) a following wheel decelerates faster than the drums by its growing slip,
+    # v ds/dt: the same allowance as in -a
     initial_limit = high + ecu[ECU_SLIP_RATE_THRESHOLD] * reference[REFERENCE_SPEED]
-    follow_limit = high
+    # ... and never faster than the -a threshold: a wheel decelerating harder is unstable
+    # by the ECU's own rule (on low μ the brakes' plausible bound is far above the grip, and
+    # a wheel running into lock within a cycle would drag the reference down with it)
+    initial_limit = min(
+        initial_limit, deceleration_threshold(max(memory, 0.0), reference[REFERENCE_SPEED], ecu)
+    )
     u_max = 0.0
     stable = -1
     for i in range(wheel_speeds.size):
         u_max = max(u_max, wheel_speeds[i])
         steady = phases[i] == PHASE_BUILD or phases[i] == PHASE_BUILD_PULSED
-        limit = initial_limit if phases[i] == PHASE_BUILD else follow_limit
+        limit = initial_limit
         if steady and -accelerations[i] <= limit:
             if stable < 0 or wheel_speeds[i] > wheel_speeds[stable]:
                 stable = i
@@ -196,7 +223,7 @@ def update_reference(time, wheel_speeds, accelerations, phases, plausible, refer
     if not supported and stable >= 0:
         # a wheel building pressure and decelerating plausibly follows the drum: so does
         # the reference, no faster than the follow limit
-        limit = initial_limit if phases[stable] == PHASE_BUILD else follow_limit
+        limit = initial_limit
         new = max(wheel_speeds[stable], v_ref - limit * cycle, u_max)
         supported = True
     if supported:
@@ -241,17 +268,13 @@ def correct_reference(time, regrip_speed, reference, ecu, plausible):
 
 
 @njit(cache=True)
-def wheel_logic(
-    phase, seen_plus, pulse_count, accel, slip, dec, acc, strong, lam1, lam2, n_on, n_off,
-    rebuild,
-):  # fmt: skip
+def wheel_logic(phase, seen_plus, pulse_count, accel, slip, dec, acc, strong, lam1, lam2):
     """One ECU decision for one wheel (the table of the module docstring).
 
     ``dec`` is the (negative) ``-a`` threshold, ``acc`` and ``strong`` ``+a`` and ``+A``
-    [m/s²]; ``lam1``, ``lam2`` the slip thresholds in force [-]; ``rebuild``: whether the
-    chamber is still below the fast re-application level (pulsed build then builds
-    continuously).
-    Returns (phase, seen_plus, pulse_count, valve request, event).
+    [m/s²]; ``lam1``, ``lam2`` the slip thresholds in force [-].
+    Returns (phase, seen_plus, pulse_count, request, event); the request is one of the
+    ``REQUEST_*`` codes (a pulsed build is timed per modulator, :func:`pulsed_valve`).
     """
     event = 0
     if phase != PHASE_RELEASE and slip > lam2:
@@ -295,18 +318,82 @@ def wheel_logic(
         if accel < dec:
             phase = PHASE_RELEASE
     if phase == PHASE_BUILD or phase == PHASE_BUILD_STRONG:
-        request = BUILD
+        request = REQUEST_BUILD
     elif phase == PHASE_RELEASE:
-        request = RELEASE
+        request = REQUEST_RELEASE
     elif phase == PHASE_BUILD_PULSED:
-        if rebuild:
-            request = BUILD
-        else:
-            request = BUILD if pulse_count % (n_on + n_off) < n_on else HOLD
-            pulse_count += 1
+        request = REQUEST_PULSED
     else:
-        request = HOLD
+        request = REQUEST_HOLD
     return phase, seen_plus, pulse_count, request, event
+
+
+SELECT_LOW = 0  # the codes of layout.SELECT_CODES
+SELECT_HIGH = 1
+SELECT_INDIVIDUAL = 2
+
+
+@njit(cache=True)
+def _valve(request, i, chamber_pressure, wheel_codes, wheel_values, v_ref, ecu, ecu_codes):
+    """The valve code (build, hold, release) of a channel whose request (``REQUEST_*``) is
+    governed by wheel ``i``; a pulsed build is timed with that wheel's pulse count.
+
+    Pulsed build: while the predicted chamber pressure is below ``rebuild_fraction`` of
+    the pressure at which the wheel last became unstable, build at once; above it, build
+    ``n_on`` cycles and hold ``n_off``, each step raising the pressure by at most
+    ``pulse_pressure_step`` of that pressure (small steps whatever the supply pressure and
+    the wheel's load); below ``hold_speed``, hold.
+    """
+    if request == REQUEST_BUILD:
+        return BUILD
+    if request == REQUEST_HOLD:
+        return HOLD
+    if request == REQUEST_RELEASE:
+        return RELEASE
+    trip = wheel_values[STATE_TRIP_PRESSURE_ROW, i]
+    predicted = wheel_values[STATE_PREDICTED_PRESSURE_ROW, i]
+    if predicted < ecu[ECU_REBUILD_FRACTION] * trip:
+        return BUILD
+    period = ecu_codes[ECU_CODE_PULSE_BUILD_CYCLES] + ecu_codes[ECU_CODE_PULSE_HOLD_CYCLES]
+    count = wheel_codes[STATE_PULSE_COUNT_ROW, i]
+    if count % period == 0:
+        wheel_values[STATE_PULSE_TARGET_ROW, i] = (
+            chamber_pressure[i] + ecu[ECU_PULSE_PRESSURE_STEP] * trip
+        )
+    valve = BUILD if count % period < ecu_codes[ECU_CODE_PULSE_BUILD_CYCLES] else HOLD
+    wheel_codes[STATE_PULSE_COUNT_ROW, i] = count + 1
+    if trip > 0.0 and predicted >= wheel_values[STATE_PULSE_TARGET_ROW, i]:
+        valve = HOLD
+    if v_ref < ecu[ECU_HOLD_SPEED]:
+        # near standstill the slip mode is faster than any valve: a wheel locks within
+        # milliseconds of its brake exceeding its grip; hold the pressure below the one
+        # that last tripped the ECU instead of probing upwards
+        valve = HOLD
+    return valve
+
+
+@njit(cache=True)
+def _modified_select_low(a, b, requests, wheel_codes, wheel_values, limit):
+    """The request of a select-low pair ``a``, ``b`` under modified select-low [40] [41].
+
+    The pair's pressure follows the better-gripping wheel (the smaller request) while the
+    other wheel's pseudo-slip stays below ``limit``: the wheel nearer to lock may run at a
+    deeper slip than its own cycle allows, so that the pressure stays above its limit and
+    the heavier or better-gripping wheel keeps its braking force. Once its slip passes the
+    limit, that wheel governs (pure select-low: the larger request) until it grips again
+    (its cycle returns to a build-up): it keeps turning, its slip bounded.
+    """
+    for i in (a, b):
+        if wheel_values[STATE_PSEUDO_SLIP_ROW, i] > limit:
+            wheel_codes[STATE_BEYOND_LIMIT_ROW, i] = 1
+        elif requests[i] <= REQUEST_PULSED:
+            wheel_codes[STATE_BEYOND_LIMIT_ROW, i] = 0
+    low = max(requests[a], requests[b])
+    if wheel_codes[STATE_BEYOND_LIMIT_ROW, a] == 1 or wheel_codes[STATE_BEYOND_LIMIT_ROW, b] == 1:
+        return low
+    # within the limit the unstable wheel's reduction becomes a hold: the pressure stays
+    # where it was, above that wheel's limit
+    return max(min(requests[a], requests[b]), min(low, REQUEST_HOLD))
 
 
 @njit(cache=True)
@@ -368,7 +455,10 @@ def ecu_cycle(
                 wheel_codes[STATE_RECOVERING_ROW, i] = 1
             elif wheel_codes[STATE_RECOVERING_ROW, i] == 1:
                 wheel_codes[STATE_RECOVERING_ROW, i] = 0
-                correct_reference(time, wheel_speeds[i], reference, ecu, plausible)
+                # below the hold speed a wheel spins up and locks again within a cycle or
+                # two: the end of its re-acceleration says nothing about the drums
+                if reference[REFERENCE_SPEED] > ecu[ECU_HOLD_SPEED]:
+                    correct_reference(time, wheel_speeds[i], reference, ecu, plausible)
         # a wheel without brake torque whose acceleration has died out rolls freely: it
         # runs at the drum speed, as a fifth wheel would
         for i in range(n):
@@ -384,34 +474,33 @@ def ecu_cycle(
     for i in range(n):
         wheel_values[STATE_PSEUDO_SLIP_ROW, i] = (v_ref - wheel_speeds[i]) / den
     requests = wheel_codes[STATE_REQUEST_ROW]
-    if ecu_codes[ECU_CODE_ENABLED] == 0 or v_ref < ecu[ECU_CUTOUT_SPEED]:
+    # an extrapolated reference (every wheel below it, locked or slipping) does not prove
+    # the drums slow: the ECU cuts out once a wheel confirms the low speed (an
+    # extrapolation reaching zero is confirmed by any wheel)
+    confirmed = reference[REFERENCE_EXTRAPOLATING] == 0.0
+    if ecu_codes[ECU_CODE_ENABLED] == 0 or (v_ref < ecu[ECU_CUTOUT_SPEED] and confirmed):
         for i in range(n):
             wheel_codes[STATE_PHASE_ROW, i] = PHASE_BUILD
             requests[i] = BUILD
         return
-    dec = -max(
-        ecu[ECU_DECELERATION_THRESHOLD],
-        max(reference[REFERENCE_SLOPE], 0.0)
-        + ecu[ECU_DECELERATION_MARGIN]
-        + ecu[ECU_SLIP_RATE_THRESHOLD] * v_ref,
-    )
+    dec = -deceleration_threshold(max(reference[REFERENCE_SLOPE], 0.0), v_ref, ecu)
     slip_offset = ecu[ECU_SLIP_SPEED_DIFFERENCE] / den
-    lam1 = ecu[ECU_SLIP_THRESHOLD] + slip_offset
-    lam2 = ecu[ECU_DEEP_SLIP_THRESHOLD] + slip_offset
-    n_on = ecu_codes[ECU_CODE_PULSE_BUILD_CYCLES]
-    n_off = ecu_codes[ECU_CODE_PULSE_HOLD_CYCLES]
-    rebuild_fraction = ecu[ECU_REBUILD_FRACTION]
-    pulse_step = ecu[ECU_PULSE_PRESSURE_STEP]
-    hold_speed = ecu[ECU_HOLD_SPEED]
+    # the speed difference keeps the estimate's error from reading as slip at walking
+    # pace, but never lifts a threshold past half way to lock: below about 1 m/s it would
+    # otherwise exceed 1, and a stopped wheel would read as gripping
+    lam1 = min(ecu[ECU_SLIP_THRESHOLD] + slip_offset, 0.5 * (1.0 + ecu[ECU_SLIP_THRESHOLD]))
+    lam2 = min(
+        ecu[ECU_DEEP_SLIP_THRESHOLD] + slip_offset, 0.5 * (1.0 + ecu[ECU_DEEP_SLIP_THRESHOLD])
+    )
+    select_limit = ecu[ECU_SELECT_LOW_SLIP_LIMIT]
     delay = ecu_codes[ECU_CODE_DELAY_CYCLES]
     for i in range(n):
         before = wheel_codes[STATE_PHASE_ROW, i]
-        trip = wheel_values[STATE_TRIP_PRESSURE_ROW, i]
         # the chamber pressure when a command given now reaches the valve: the commands
         # already on their way keep changing it at the last cycle's rate
         rise = max(chamber_pressure[i] - wheel_values[STATE_PREVIOUS_PRESSURE_ROW, i], 0.0)
         wheel_values[STATE_PREVIOUS_PRESSURE_ROW, i] = chamber_pressure[i]
-        predicted = chamber_pressure[i] + rise * delay
+        wheel_values[STATE_PREDICTED_PRESSURE_ROW, i] = chamber_pressure[i] + rise * delay
         phase, seen, count, request, event = wheel_logic(
             before,
             wheel_codes[STATE_SEEN_PLUS_ROW, i],
@@ -423,22 +512,7 @@ def ecu_cycle(
             ecu[ECU_STRONG_ACCELERATION_THRESHOLD],
             lam1,
             lam2,
-            n_on,
-            n_off,
-            predicted < rebuild_fraction * trip,
         )
-        if phase == PHASE_BUILD_PULSED and not predicted < rebuild_fraction * trip:
-            # a pulse raises the pressure by at most a step of the trip pressure: small
-            # steps whatever the supply pressure and the wheel's load
-            if (count - 1) % (n_on + n_off) == 0:
-                wheel_values[STATE_PULSE_TARGET_ROW, i] = chamber_pressure[i] + pulse_step * trip
-            if trip > 0.0 and predicted >= wheel_values[STATE_PULSE_TARGET_ROW, i]:
-                request = HOLD
-            if v_ref < hold_speed:
-                # near standstill the slip mode is faster than any valve: a wheel locks
-                # within milliseconds of its brake exceeding its grip; hold the pressure
-                # below the one that last tripped the ECU instead of probing upwards
-                request = HOLD
         building = before == PHASE_BUILD or before == PHASE_BUILD_PULSED
         if building and (phase == PHASE_HOLD_DECEL or phase == PHASE_RELEASE):
             # the wheel became unstable at this pressure: the next re-application
@@ -452,11 +526,34 @@ def ecu_cycle(
         a = MODULATOR_WHEEL_INDICES[m][0]
         b = MODULATOR_WHEEL_INDICES[m][1]
         select = ecu_codes[ECU_CODE_SELECT_MA + m]
-        if select == 0:
-            common = max(requests[a], requests[b])
-        elif select == 1:
-            common = min(requests[a], requests[b])
-        else:
+        if select == SELECT_INDIVIDUAL:
+            for i in (a, b):
+                requests[i] = _valve(requests[i], i, chamber_pressure, wheel_codes, wheel_values,
+                                     v_ref, ecu, ecu_codes)  # fmt: skip
             continue
-        requests[a] = common
-        requests[b] = common
+        if select == SELECT_LOW:
+            common = max(requests[a], requests[b])
+            if select_limit > 0.0:
+                common = _modified_select_low(a, b, requests, wheel_codes, wheel_values,
+                                              select_limit + slip_offset)  # fmt: skip
+        else:
+            common = min(requests[a], requests[b])
+        # the wheel whose request the modulator follows times the pair's pulses (when both
+        # build in steps: the one that became unstable at the lower pressure under
+        # select-low, the higher under select-high); the other keeps in step with it
+        governing = a if requests[a] == common else b
+        if requests[a] == common and requests[b] == common:
+            lower = (
+                wheel_values[STATE_TRIP_PRESSURE_ROW, b] < wheel_values[STATE_TRIP_PRESSURE_ROW, a]
+            )
+            if lower == (select == SELECT_LOW):
+                governing = b
+        other = b if governing == a else a
+        valve = _valve(common, governing, chamber_pressure, wheel_codes, wheel_values, v_ref, ecu,
+                       ecu_codes)  # fmt: skip
+        wheel_codes[STATE_PULSE_COUNT_ROW, other] = wheel_codes[STATE_PULSE_COUNT_ROW, governing]
+        wheel_values[STATE_PULSE_TARGET_ROW, other] = wheel_values[
+            STATE_PULSE_TARGET_ROW, governing
+        ]
+        requests[a] = valve
+        requests[b] = valve
