@@ -31,6 +31,10 @@ def cornering_and_handling() -> None:
         for tyre in (*LATERAL_TYRE_MODELS, tir):
             cornering.simulate(car, steer, 20.0, 0.05, tyre=tyre)
         cornering.simulate(car, steer, 20.0, 0.05, model="linear")
+    from vdlab.cornering.batch_run import simulate_many
+
+    for steer in steers[:2]:  # the batched kernel (step and sine)
+        simulate_many([car, car], [steer, steer], [20.0, 25.0], 0.05, 0.001)
     for tyre in ("dugoff", tir):
         handling.frequency_response(car, 20.0, [1.0], "nonlinear", 0.01, tyre=tyre)
         handling.step_response(car, 20.0, 0.01, model="nonlinear", end_time=0.5, tyre=tyre)

@@ -139,7 +139,11 @@ class NanStep(StepSteer):
     """A steer input whose kernel spec is broken: NaN (a plug-in gone wrong)."""
 
     def kernel_spec(self):
-        return STEP_KIND, np.array([math.nan, math.nan, math.nan]), np.zeros(0), np.zeros(0)
+        # the step's own (read-only) empty tables: other array types would compile the
+        # kernels anew for this test (47 s cold, twice that under coverage)
+        kind, _, table_time, table_steer = super().kernel_spec()
+        assert kind == STEP_KIND
+        return kind, np.array([math.nan, math.nan, math.nan]), table_time, table_steer
 
 
 def test_non_finite_results_are_errors(car):
