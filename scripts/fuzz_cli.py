@@ -76,7 +76,7 @@ COUPLED = re.compile(r" with |budget| (more|less|shorter|longer|larger|smaller) 
 MEMORY_SIGNS = ("MemoryError", "Cannot allocate memory", "std::bad_alloc", "ArrayMemoryError")
 
 OUTPUT_DESTS = {
-    "csv", "plot", "output", "simulate", "patch_csv", "transient_csv", "vehicle_output",
+    "csv", "plot", "output", "out", "simulate", "patch_csv", "transient_csv", "vehicle_output",
 }  # fmt: skip
 """Destinations of options that write a file."""
 
