@@ -39,7 +39,12 @@ class Student(threading.Thread):
 
     def __init__(self, url: str, pace: float, seed: int):
         super().__init__(daemon=True)
+        # the client must know the page's model classes: Panel's, and vdlab's own widgets
+        import panel.models  # noqa: F401
         from bokeh.client import pull_session
+
+        import vdlab.gui.browser_link  # noqa: F401
+        import vdlab.gui.widgets  # noqa: F401
 
         self.session = pull_session(url=url)
         document = self.session.document
