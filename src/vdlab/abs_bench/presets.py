@@ -19,7 +19,6 @@ the table: ``rig file 'x.toml' [wheels] radius = 0 m is not allowed; ...``.
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import fields
 from importlib import resources
 from pathlib import Path
@@ -33,7 +32,7 @@ from vdlab.abs_bench.parameters import (
 )
 from vdlab.errors import InputFileError, UnknownNameError, VdlabInputError
 from vdlab.io.paths import read_text
-from vdlab.io.toml_files import parse_toml
+from vdlab.io.toml_files import parse_toml, warn_left_out
 from vdlab.tyres.longitudinal import FrictionCurve, surface
 from vdlab.tyres.magic_formula import read_tyre
 
@@ -223,13 +222,7 @@ def rig_from_mapping(data: dict, source: str = "rig file", folder=None) -> RigPa
         base = RigParameters()
         missing = _missing(data)
         if missing:
-            shown = ", ".join(missing[:6]) + (" ..." if len(missing) > 6 else "")
-            warnings.warn(
-                f"{source} leaves out {len(missing)} value(s), taken from the paper-rig preset: "
-                f'{shown}; add base = "paper-rig" to the file to say so',
-                RigFileWarning,
-                stacklevel=2,
-            )
+            warn_left_out(source, missing, "paper-rig", RigFileWarning, stacklevel=2)
     run = _table(data, "run", source)
     drums = _table(data, "drums", source)
     _check_keys(run, _RUN_KEYS, "run", source)

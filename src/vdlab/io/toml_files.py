@@ -135,3 +135,17 @@ def _split_tables(text: str):
     if header is None:
         return text, ""
     return text[: header.start()], text[header.start() :]
+
+
+def warn_left_out(source: str, missing: list, preset: str, category, stacklevel: int = 3) -> None:
+    """Warn (``category``) that the file ``source`` left out the keys ``missing``, which the
+    preset ``preset`` supplied, and how to say so in the file (``base = "PRESET"``)."""
+    import warnings
+
+    shown = ", ".join(missing[:6]) + (" ..." if len(missing) > 6 else "")
+    warnings.warn(
+        f"{source} leaves out {len(missing)} value(s), taken from the {preset} preset: "
+        f'{shown}; add base = "{preset}" to the file to say so',
+        category,
+        stacklevel=stacklevel + 1,
+    )

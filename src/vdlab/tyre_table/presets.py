@@ -26,7 +26,7 @@ from importlib import resources
 
 from vdlab.errors import InputFileError, ParameterError, UnknownNameError
 from vdlab.io.paths import read_text
-from vdlab.io.toml_files import parse_toml
+from vdlab.io.toml_files import parse_toml, warn_left_out
 from vdlab.tyre_table.post_section import PostSection
 from vdlab.tyre_table.rig import TableRigParameters
 from vdlab.tyre_table.tyre import TyreParameters
@@ -195,25 +195,17 @@ def _base(data, kind, source, default, values, optional=(), extra_missing=()):
                 source_parameter(source),
             )
         return load_preset(base_name, kind)
-    missing = [
-        f.name
-        for f in dataclasses.fields(TyreParameters if kind == "tyre" else TableRigParameters)
-        if f.name not in values and f.name not in optional
-    ] + list(extra_missing)
-    if missing:
-        shown = ", ".join(missing[:6]) + (" ..." if len(missing) > 6 else "")
-        warnings.warn(
-            f"{source} leaves out {len(missing)} value(s), taken from the {default} preset: "
-            f'{shown}; add base = "{default}" to the file to say so',
-            TableFileWarning,
-            stacklevel=3,
-        )
-        return load_preset(default, kind)
-    return TyreParameters() if kind == "tyre" else TableRigParameters()
+    cls = TyreParameters if kind == "tyre" else TableRigParameters
+    missing = [f.name for f in dataclasses.fields(cls)
+               if f.name not in values and f.name not in optional] + list(extra_missing)  # fmt: skip
+    if not missing:
+        return cls()
+    warn_left_out(source, missing, default, TableFileWarning)
+    return load_preset(default, kind)
 
 
 def _section_from_dict(data: dict, source: str, base: PostSection) -> PostSection:
-    values = {f.name: getattr(base, f.name) for f in dataclasses.fields(PostSection)}
+    values = _field_values(base)
     for key, value in data.items():
         if key not in SECTION_KEYS:
             raise InputFileError(
