@@ -25,6 +25,7 @@ fitted cornering stiffness).
 
 from __future__ import annotations
 
+import functools
 from importlib import resources
 from pathlib import Path
 
@@ -48,9 +49,20 @@ def _preset_folder():
 
 def list_presets() -> list[str]:
     """Names of the shipped cornering presets, sorted."""
+    return list(_shipped_names())
+
+
+# The shipped files are package data: they do not change while a process runs, and a batch
+# reads a preset once per row (1,000 rows: 0.6 s of TOML parsing and folder listing).
+@functools.cache
+def _shipped_names() -> tuple[str, ...]:
     folder = _preset_folder()
-    return sorted(
-        entry.name[: -len(".toml")] for entry in folder.iterdir() if entry.name.endswith(".toml")
+    return tuple(
+        sorted(
+            entry.name[: -len(".toml")]
+            for entry in folder.iterdir()
+            if entry.name.endswith(".toml")
+        )
     )
 
 
@@ -62,7 +74,11 @@ def load_preset(name: str) -> VehicleParameters:
     UnknownNameError
         ``name`` is not a shipped preset.
     """
-    key = preset_name(name)
+    return _shipped_vehicle(preset_name(name))
+
+
+@functools.cache
+def _shipped_vehicle(key: str) -> VehicleParameters:  # frozen: safe to share
     text = preset_toml_text(key)
     return vehicle_from_mapping(parse_toml(text, f"preset {key!r}"), f"preset {key!r}", key)
 
