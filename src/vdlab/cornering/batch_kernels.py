@@ -30,6 +30,7 @@ import numpy as np
 from numba import njit
 
 from vdlab.cornering.steer import SINE_KIND
+from vdlab.integrate.small_angle import small_cos_sin
 
 (CG_TO_FRONT, CG_TO_REAR, INVERSE_MASS, INVERSE_INERTIA, SPEED, INVERSE_SPEED, STIFFNESS_FRONT,
  STIFFNESS_REAR, PEAK_FRONT, PEAK_REAR, STEER_AMPLITUDE, STEER_TAN, STEER_COS) = range(13)  # fmt: skip
@@ -67,18 +68,6 @@ def _dugoff(tan_alpha, peak, stiffness):
 
 
 @njit(cache=True, inline="always")
-def _small_cos_sin(d):
-    """``(cos d, sin d)`` by their Taylor polynomials to ``d^9`` (|d| <= 0.2: relative
-    error below 1e-14)."""
-    d2 = d * d
-    cos_d = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24.0 + d2 * (-1.0 / 720.0 + d2 * (1.0 / 40320.0))))
-    sin_d = d * (
-        1.0 + d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0 + d2 / 362880.0)))
-    )
-    return cos_d, sin_d
-
-
-@njit(cache=True, inline="always")
 def _rates(i, vy, r, heading_offset, tan_delta, cos_delta, p, w):
     """``(dV_y/dt, dr/dt, dX/dt, dY/dt, a_y)`` of vehicle ``i`` (W&P eqs. (7), (13)-(17))
     at a stage with heading ``psi_n + heading_offset``."""
@@ -93,7 +82,7 @@ def _rates(i, vy, r, heading_offset, tan_delta, cos_delta, p, w):
     lateral = (front + force_r) * p[INVERSE_MASS, i]
     yaw = (b * front - c * force_r) * p[INVERSE_INERTIA, i]
     speed = p[SPEED, i]
-    cos_d, sin_d = _small_cos_sin(heading_offset)
+    cos_d, sin_d = small_cos_sin(heading_offset)
     cos_psi, sin_psi = w[COS_PSI, i], w[SIN_PSI, i]
     cos_stage = cos_psi * cos_d - sin_psi * sin_d
     sin_stage = sin_psi * cos_d + cos_psi * sin_d
@@ -165,7 +154,7 @@ def _finish_step(p, w, sixth):
     for i in range(p.shape[1]):
         turn = sixth * (w[SUM_PSI, i] + w[STAGE_R, i])
         cos_psi, sin_psi = w[COS_PSI, i], w[SIN_PSI, i]
-        cos_d, sin_d = _small_cos_sin(turn)
+        cos_d, sin_d = small_cos_sin(turn)
         w[HEADING, i] = w[HEADING, i] + turn
         w[COS_PSI, i] = cos_psi * cos_d - sin_psi * sin_d
         w[SIN_PSI, i] = sin_psi * cos_d + cos_psi * sin_d

@@ -33,6 +33,7 @@ from vdlab.cornering.tyre_choice import axle_tyres
 from vdlab.cornering.tyre_kernels import FRICTION, FRONT, LOAD, REAR, STIFFNESS
 from vdlab.integrate import sample_times
 from vdlab.integrate.sampling import GRID_TOLERANCE
+from vdlab.integrate.small_angle import SMALL_ANGLE
 
 LANES = 128
 """Vehicles per kernel call [-]: the 26 work rows x 128 x 8 B = 25 kB stay in a core's L1
@@ -43,9 +44,9 @@ STEP_EIGENVALUE_PRODUCT = 0.05
 ~ (0.05)^5 / 120 ~ 3e-9 of the fast mode per step, far inside 1e-8 rad/s after thousands of
 steps (the tests compare with the single run)."""
 
-MAX_HEADING_INCREMENT = 0.2
+MAX_HEADING_INCREMENT = SMALL_ANGLE
 """Largest heading change in one step [rad] for the kernel's polynomial cosine and sine
-(relative error below 1e-14 there)."""
+(:mod:`vdlab.integrate.small_angle`)."""
 
 
 def batchable(steer, tyre, end_time: float, sample_time: float) -> bool:

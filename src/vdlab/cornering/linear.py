@@ -57,6 +57,7 @@ from vdlab.integrate import (
     build_time_grid,
     gauss_legendre_rule,
 )
+from vdlab.integrate.small_angle import turned_cos_sin
 
 MAX_INTERNAL_STEP = 1.0e-2
 """Longest quadrature step for the global position [s]; the state itself is exact."""
@@ -111,13 +112,16 @@ def _position_rates(nodes, z, speed, weights):
     n = z.shape[0]
     mean_x = 0.0
     mean_y = 0.0
+    # One exact cosine and sine per step; the nodes' headings are turned from it.
+    psi_start = z[2]
+    cos_start, sin_start = math.cos(psi_start), math.sin(psi_start)
     for q in range(nodes.shape[0]):
         vy = 0.0
         psi = 0.0
         for j in range(n):
             vy += nodes[q, 0, j] * z[j]
             psi += nodes[q, 2, j] * z[j]
-        cos_psi, sin_psi = math.cos(psi), math.sin(psi)
+        cos_psi, sin_psi = turned_cos_sin(cos_start, sin_start, psi_start, psi)
         mean_x += weights[q] * (speed * cos_psi - vy * sin_psi)
         mean_y += weights[q] * (vy * cos_psi + speed * sin_psi)
     return mean_x, mean_y
