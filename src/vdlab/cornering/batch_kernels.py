@@ -30,6 +30,7 @@ import numpy as np
 from numba import njit
 
 from vdlab.cornering.steer import SINE_KIND
+from vdlab.integrate.fast_math import FAST_MATH
 from vdlab.integrate.small_angle import small_cos_sin
 
 (CG_TO_FRONT, CG_TO_REAR, INVERSE_MASS, INVERSE_INERTIA, SPEED, INVERSE_SPEED, STIFFNESS_FRONT,
@@ -172,13 +173,7 @@ def _track(p, w, record):
         w[LARGEST_YAW_RATE, i] = max(largest_r, abs(r))
 
 
-FAST_MATH = {"contract", "reassoc", "nsz", "arcp"}
-"""LLVM's fast-math flags for the vehicle loops: fused multiply-adds, reassociation and
-reciprocals (measured 30 % more vehicle-steps per CPU-second here, the single-run
-agreement unchanged at 3e-10 rad/s) -- but not ``nnan``/``ninf``: a diverged vehicle must
-still show as NaN or beyond the divergence limit, so that the single run takes it."""
-
-
+# Fast math: 30 % more vehicle-steps per CPU-second measured, agreement unchanged.
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FAST_MATH)
 def integrate_many(p, steer_kind, omega, sample_time, samples, substeps, w):
     """Integrate ``N`` vehicles from straight running over ``samples`` output instants.

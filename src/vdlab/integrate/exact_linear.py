@@ -81,7 +81,7 @@ def augmented_exponentials(matrix, lengths):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def apply_transition(phi, z, out):
     """``out = phi @ z`` for a small square ``phi`` (one exact step), in compiled loops."""
     n = z.shape[0]
