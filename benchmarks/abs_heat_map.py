@@ -60,8 +60,8 @@ def counted(function, *args):
     original = rig_module.run_parameters
     counts: Counter = Counter()
 
-    def run_parameters(p, end_speed=None):
-        result = original(p, end_speed)
+    def run_parameters(p, end_speed=None, end_at=None):
+        result = original(p, end_speed, end_at)
         counts["runs"] += 1
         counts["simulated"] += float(result.time[-1])
         return result

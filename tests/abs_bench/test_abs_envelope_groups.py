@@ -102,3 +102,19 @@ def test_the_quasi_static_lock_pressure_is_near_the_swept_one(paper_rig, load):
     # drums, against the sweep's dynamic lock (bracketed to 500 Pa): within 1 % (the
     # guess only saves runs, but a poor one would save none)
     assert lock_pressure_guess(rig) == pytest.approx(swept, rel=0.01)
+
+
+@pytest.mark.parametrize("load", [1000.0, 4000.0])
+def test_a_sweep_whose_runs_end_at_their_lock_finds_the_same_coefficient(paper_rig, load):
+    rig = apply_conditions(paper_rig, vertical_load=load)
+    whole, short = [], []
+    full = adhesion_coefficient(rig, record=whole)
+    early = adhesion_coefficient(rig, record=short, end_at_lock=True)
+    # the same bisection: a run that locks says so however early it ends, and the rates
+    # the sweep keeps are those of runs without a lock, simulated alike to the window
+    assert early == full
+    assert [s.locks for s in short] == [s.locks for s in whole]
+    assert any(s.locks for s in short) and any(not s.locks for s in short)
+    for fast, slow in zip(short, whole, strict=True):
+        if not slow.locks:
+            assert fast.rate == slow.rate

@@ -26,7 +26,6 @@ import numpy as np
 
 from vdlab.abs_bench.conditions import apply_conditions
 from vdlab.abs_bench.envelope_runs import (
-    LOCKED_CUT_FRACTIONS,
     StopSummary,
     abs_off_stop,
     ecu_stayed_out,
@@ -332,12 +331,12 @@ def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE
 
     - where the ECU stayed out (:func:`ecu_stayed_out`), the ECU-on run is the ABS-off
       run as well (no second run);
-    - an ABS-off run that locks every wheel early is simulated only until
-      :data:`LOCKED_CUT_FRACTIONS` of v0, the locked slide after it in closed form
-      (:func:`abs_off_stop`);
+    - an ABS-off run that locks every wheel is simulated only until every wheel stands
+      still, the locked slide after it in closed form (:func:`abs_off_stop`);
     - the ABS-off runs are constant-pressure runs, samples of the pressure sweep: they
       bracket the lock pressure, and the sweep bisects only between the two grid
-      pressures that bracket it, to ``pressure_tolerance`` (:data:`ENVELOPE_PRESSURE_TOLERANCE`).
+      pressures that bracket it, to ``pressure_tolerance`` (:data:`ENVELOPE_PRESSURE_TOLERANCE`),
+      each of its runs ending at its first lock (all the sweep needs of a run that locks).
     """
     from vdlab.abs_bench.rig import run_parameters
 
@@ -359,8 +358,9 @@ def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE
         samples.append(sample)
         runs.append((rig, on, off))
     k_peak = adhesion_coefficient(
-        rigs[0], samples, pressure_tolerance, guess=lock_pressure_guess(rigs[0])
-    )[0]
+        rigs[0], samples, pressure_tolerance, guess=lock_pressure_guess(rigs[0]),
+        end_at_lock=True,
+    )[0]  # fmt: skip
     return [_fields(rig, on, off_metrics, k_peak) for rig, on, off_metrics in runs]
 
 
@@ -484,7 +484,6 @@ def _apply(rig, changes):
 
 __all__ = [
     "ENVELOPE_AXES",
-    "LOCKED_CUT_FRACTIONS",
     "EnvelopePlan",
     "EnvelopePoint",
     "EnvelopeResult",

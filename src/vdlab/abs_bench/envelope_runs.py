@@ -5,7 +5,7 @@ first lock and its pressure-sweep sample. Two cases need less than a whole run:
 
 - the ECU-on run of the same conditions never held or released a chamber
   (:func:`ecu_stayed_out`): it *is* the ABS-off run;
-- every wheel locks early: the run is simulated until a fraction of v0 and the locked
+- every wheel locks: the run is simulated until every wheel stands still and the locked
   slide after it is solved in closed form (:func:`locked_slide`, :func:`abs_off_stop`).
 """
 
@@ -34,13 +34,6 @@ def ecu_stayed_out(run) -> bool:
     if p.output_step > p.ecu.cycle_time:
         return False
     return not bool(np.any(run.valve_mode != BUILD))
-
-
-LOCKED_CUT_FRACTIONS = (0.9, 0.8)
-"""An envelope's ABS-off run stops at the first of these fractions of v0 where every wheel
-is locked; the rest of the stop is the locked slide's closed form (:func:`locked_slide`).
-The first catches the usual lock within the pressure's rise (a light locked rig takes
-seconds to lose a fifth of its speed), the second a later one."""
 
 
 @dataclass(frozen=True)
@@ -121,22 +114,22 @@ def locked_slide(run) -> StopSummary | None:
 def abs_off_stop(rig: RigParameters) -> tuple[StopSummary, SweepSample]:
     """The ABS-off run of ``rig`` as an envelope needs it, and its pressure-sweep sample.
 
-    The run stops at the first of :data:`LOCKED_CUT_FRACTIONS` of v0 where every wheel is
-    locked, the stop then the locked slide's closed form (:func:`locked_slide`); else the
-    run is made again to the end. The sample's lock is that of the first part (a lock
-    there is inside R13's window).
+    The run ends once every wheel stands still (``end_at="all-standing"``), and the rest
+    of the stop is the locked slide's closed form (:func:`locked_slide`); where the closed
+    form does not apply (the drums already below ``slip_speed_floor``, a stop too near
+    ``end_time`` to tell) the run is made again to the end. The sample's lock is that of
+    the part simulated, which holds every lock: once every wheel stands, none turns again.
     """
     from vdlab.abs_bench.rig import run_parameters
 
     off = rig.replace(ecu__enabled=False)
-    for fraction in LOCKED_CUT_FRACTIONS:
-        cut = run_parameters(off, end_speed=fraction * rig.initial_speed)
-        if cut.vehicle_speed[-1] > fraction * rig.initial_speed:
-            # it ran to end_time: that is the whole run
-            return stop_summary(cut), SweepSample.of_run(cut)
-        slide = locked_slide(cut)
-        if slide is not None:
-            return slide, SweepSample(rig.pneumatics.control_pressure, True, None)
+    cut = run_parameters(off, end_at="all-standing")
+    if cut.metrics.stopping_time is not None or float(cut.time[-1]) >= rig.end_time - rig.time_step:
+        # it ran to the stop or to end_time: that is the whole run
+        return stop_summary(cut), SweepSample.of_run(cut)
+    slide = locked_slide(cut)
+    if slide is not None:
+        return slide, SweepSample.of_run(cut)
     full = run_parameters(off)
     return stop_summary(full), SweepSample.of_run(full)
 

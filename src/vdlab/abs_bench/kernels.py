@@ -29,6 +29,8 @@ from vdlab.abs_bench.packing import (
     ECU_CODE_DELAY_CYCLES,
     ECU_CODE_STEPS_PER_CYCLE,
     ECU_MINIMUM_REFERENCE_DECELERATION,
+    END_AT_ALL_STANDING,
+    END_AT_FIRST_LOCK,
     N_SERIES,
     N_TOTALS,
     N_WHEEL_SERIES,
@@ -44,9 +46,11 @@ from vdlab.abs_bench.packing import (
     RIG_DRAG_DAMPING,
     RIG_DRAG_TORQUE,
     RIG_DRUM_RADIUS,
+    RIG_END_AT_LOCK,
     RIG_END_SPEED,
     RIG_EQUIVALENT_MASS,
     RIG_INITIAL_SPEED,
+    RIG_LOCK_SLIP,
     RIG_OUTPUT_EVERY,
     RIG_SLIP_SPEED_FLOOR,
     RIG_STEPS,
@@ -157,6 +161,8 @@ def run_rig(
     v_floor = rig[RIG_SLIP_SPEED_FLOOR]
     stop_speed = rig[RIG_STOP_SPEED]
     end_speed = rig[RIG_END_SPEED]
+    end_at = int(rig[RIG_END_AT_LOCK])
+    lock_slip = rig[RIG_LOCK_SLIP]
     mass = rig[RIG_EQUIVALENT_MASS]
     drum_radius = rig[RIG_DRUM_RADIUS]
     drag_torque = rig[RIG_DRAG_TORQUE]
@@ -259,6 +265,15 @@ def run_rig(
         totals[TOTAL_DRAG_WORK] += drag * v_mid * dt
         distance += v_mid * dt
         stopped = v_new <= end_speed
+        if end_at == END_AT_FIRST_LOCK:
+            for i in range(N_WHEELS):
+                if (v_new - omega[i] * radius[i]) / max(v_new, v_floor) >= lock_slip:
+                    stopped = True
+        elif end_at == END_AT_ALL_STANDING:
+            standing = True
+            for i in range(N_WHEELS):
+                standing = standing and omega[i] == 0.0
+            stopped = stopped or standing
         if stopped and v_new <= stop_speed:
             stop_time = t + dt * (v - stop_speed) / max(v - v_new, 1e-300)
         v = v_new

@@ -46,7 +46,16 @@ RIG_SLIP_SPEED_FLOOR = 7
 RIG_STEPS = 8  # number of steps of the longest run (a whole number stored as a float)
 RIG_OUTPUT_EVERY = 9  # steps between recorded samples (whole)
 RIG_END_SPEED = 10  # the run also ends when the drum speed falls to this (<= stop speed)
-N_RIG = 11
+RIG_END_AT_LOCK = 11  # one of the END_AT_* codes below (a whole number stored as a float)
+RIG_LOCK_SLIP = 12  # the true slip at which a wheel counts as locked [-]
+N_RIG = 13
+
+END_AT_NO_LOCK = 0  # the run ends at the stop, end_speed or end_time only
+END_AT_FIRST_LOCK = 1  # ... or once a wheel's true slip reaches lock_slip
+END_AT_ALL_STANDING = 2  # ... or once every wheel stands still (omega = 0)
+END_AT_CODES = {None: END_AT_NO_LOCK, "first-lock": END_AT_FIRST_LOCK,
+                "all-standing": END_AT_ALL_STANDING}  # fmt: skip
+"""The ``end_at`` choices of :func:`pack_rig`."""
 
 # --- wheels: one row per quantity, one column per wheel
 WHEEL_RADIUS_ROW = 0
@@ -152,7 +161,7 @@ def step_count(end_time: float, time_step: float) -> int:
     return int(math.ceil(end_time / time_step - 1e-9))
 
 
-def pack_rig(parameters, end_speed: float | None = None) -> dict:
+def pack_rig(parameters, end_speed: float | None = None, end_at: str | None = None) -> dict:
     """The kernel's input arrays for a :class:`~vdlab.abs_bench.parameters.RigParameters`.
 
     Parameters
@@ -161,6 +170,11 @@ def pack_rig(parameters, end_speed: float | None = None) -> dict:
     end_speed : float, optional
         Drum speed at which to end the run early [m/s] (default: the stop speed); the
         adhesion-utilisation experiment ends its runs below its measuring window.
+    end_at : {None, "first-lock", "all-standing"}
+        Also end the run at the first step after which a wheel's true slip reaches
+        ``lock_slip``, or after which every wheel stands still (:data:`END_AT_CODES`): an
+        envelope's pressure sweep needs no more of a run than its lock, and of a locked
+        conventional stop the rest is in closed form.
 
     Returns
     -------
@@ -182,6 +196,8 @@ def pack_rig(parameters, end_speed: float | None = None) -> dict:
     rig[RIG_STEPS] = step_count(p.end_time, dt)
     rig[RIG_OUTPUT_EVERY] = whole_multiple(p.output_step, dt)
     rig[RIG_END_SPEED] = p.stop_speed if end_speed is None else max(end_speed, p.stop_speed)
+    rig[RIG_END_AT_LOCK] = END_AT_CODES[end_at]
+    rig[RIG_LOCK_SLIP] = p.lock_slip
 
     wheels = np.zeros((N_WHEEL_ROWS, N_WHEELS))
     for i, wheel in enumerate(p.wheels):

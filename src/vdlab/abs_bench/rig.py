@@ -102,9 +102,12 @@ def _require_finite_result(result) -> None:
             )
 
 
-def run_parameters(p: RigParameters, end_speed: float | None = None) -> AbsRunResult:
+def run_parameters(
+    p: RigParameters, end_speed: float | None = None, end_at: str | None = None
+) -> AbsRunResult:
     """Run the rig ``p`` as it is (no changes); ``end_speed`` [m/s] ends the run early
-    when the drum speed falls to it (see :func:`~vdlab.abs_bench.packing.pack_rig`).
+    when the drum speed falls to it, ``end_at`` ("first-lock", "all-standing") at a lock
+    (see :func:`~vdlab.abs_bench.packing.pack_rig`).
 
     Raises
     ------
@@ -114,7 +117,7 @@ def run_parameters(p: RigParameters, end_speed: float | None = None) -> AbsRunRe
         The run produced NaN or infinity.
     """
     check_budget(p)
-    series, wheel_series, modes, totals, air = run_rig(**pack_rig(p, end_speed))
+    series, wheel_series, modes, totals, air = run_rig(**pack_rig(p, end_speed, end_at))
     rows = int(totals[TOTAL_SAMPLES])
     cut = slice(0, rows)
     time = series[cut, SERIES_TIME].copy()

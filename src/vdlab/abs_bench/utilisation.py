@@ -154,12 +154,14 @@ class SweepSample:
                    braking_rate(run))  # fmt: skip
 
 
-def _window_run(rig: RigParameters, pressure: float):
+def _window_run(rig: RigParameters, pressure: float, end_at_lock: bool = False):
     from vdlab.abs_bench.rig import run_parameters
 
     trial = rig.replace(ecu__enabled=False, pneumatics__control_pressure=pressure)
-    # the run may end once the drums are below the window
-    return run_parameters(trial, end_speed=0.999 * WINDOW_END * rig.initial_speed)
+    # the run may end once the drums are below the window (or, if asked, at a lock: the
+    # sweep keeps the rate of runs without one only)
+    return run_parameters(trial, end_speed=0.999 * WINDOW_END * rig.initial_speed,
+                          end_at="first-lock" if end_at_lock else None)  # fmt: skip
 
 
 def adhesion_coefficient(
@@ -168,6 +170,7 @@ def adhesion_coefficient(
     pressure_tolerance: float = PRESSURE_TOLERANCE,
     record: list | None = None,
     guess: float | None = None,
+    end_at_lock: bool = False,
 ) -> tuple[float, float | None, int]:
     """``k_M`` of the rig by the pressure sweep: ``(k_peak, lock pressure [Pa] or None,
     runs)``; see the module docstring.
@@ -191,6 +194,9 @@ def adhesion_coefficient(
         ``2 pressure_tolerance`` either side of it narrow the bracket first when they
         confirm it (when they do not, they still narrow it). The result is bracketed by
         runs either way; a good guess only saves runs.
+    end_at_lock : bool
+        End each new run at its first lock (faster; the rate of a run that locks is then
+        usually None, as the sweep never uses it).
     """
     top_pressure = rig.pneumatics.reservoir_pressure
     samples = list(known)
@@ -202,7 +208,7 @@ def adhesion_coefficient(
         if tops:
             top = tops[0]
         else:
-            top = SweepSample.of_run(_window_run(rig, top_pressure))
+            top = SweepSample.of_run(_window_run(rig, top_pressure, end_at_lock))
             runs += 1
             if record is not None:
                 record.append(top)
@@ -224,7 +230,7 @@ def adhesion_coefficient(
             if low < candidate < high:
                 middle = candidate
                 break
-        run = _window_run(rig, middle)
+        run = _window_run(rig, middle, end_at_lock)
         runs += 1
         if record is not None:
             record.append(SweepSample.of_run(run))

@@ -193,22 +193,27 @@ class FrictionCurve:
         """Friction coefficient μ [-] at braking slip ``slip`` [-] (scalar or array)."""
         kind, coefficients = self.packed()
         slip = np.asarray(slip, dtype=float)
-        flat = slip.ravel()
-        out = np.empty_like(flat)
-        for i in range(flat.size):
-            out[i] = friction_and_slope(kind, coefficients, flat[i])[0]
+        # one numba loop: a Python loop of kernel calls took 0.1 s for peak()'s grid
+        out = friction_values(kind, coefficients, np.ascontiguousarray(slip.ravel()))
         return out.reshape(slip.shape) if slip.ndim else float(out[0])
 
     def peak(self) -> tuple[float, float]:
         """``(slip at the peak [-], μ_max [-])`` found on a fine grid over [0, 1]."""
-        grid = np.linspace(0.0, 1.0, 20001)
-        values = self.friction(grid)
-        index = int(np.argmax(values))
-        return float(grid[index]), float(values[index])
+        key = (self.model, self.coefficients)
+        if key not in _PEAKS:
+            grid = np.linspace(0.0, 1.0, 20001)
+            values = self.friction(grid)
+            index = int(np.argmax(values))
+            _PEAKS[key] = (float(grid[index]), float(values[index]))
+        return _PEAKS[key]
 
     def locked(self) -> float:
         """Friction coefficient of a locked wheel, μ(1) [-]."""
         return float(self.friction(1.0))
+
+
+_PEAKS: dict = {}
+"""Peaks already found, by (model, coefficients): an envelope asks for them per point."""
 
 
 def _check_table(values):
@@ -386,3 +391,13 @@ def friction_and_slope(kind, coefficients, slip):
     return friction_and_slope_row(
         kind, coefficients.reshape((1, coefficients.size)), 0, coefficients.size, slip
     )
+
+
+@njit(cache=True)
+def friction_values(kind, coefficients, slips):
+    """μ [-] of a packed curve at each braking slip of the 1-D array ``slips`` [-] (as
+    :func:`friction_and_slope`, without the slope)."""
+    out = np.empty(slips.size)
+    for i in range(slips.size):
+        out[i] = friction_and_slope(kind, coefficients, slips[i])[0]
+    return out
