@@ -7,9 +7,12 @@ time; ``--quick`` runs a tenth of the grid; ``--surfaces drum,snow`` limits the 
 ``--points FILE`` writes every point as a CSV row). For every surface with
 μ_peak > μ_locked, per-wheel loads 1000-5000 N (even, left/right 2:1, axle to axle 2:1),
 initial speeds 5-25 m/s, control pressures 2-8 bar and the three select modes (uneven
-loads only: with equal wheels the modes coincide), it runs ABS off and on and checks:
+loads only: with equal wheels the modes coincide), it runs ABS off and on (the pressures
+of one condition together, :func:`vdlab.abs_bench.envelope.evaluate_group`) and checks:
 
-- not later: ABS on stops no later and no farther than ABS off, within one ECU cycle or 1 %;
+- not later: ABS on stops no later and no farther than ABS off, within one ECU cycle or 1 %
+  (a select-low pair of unequal wheels: than ABS off times what select-low costs an ideal
+  controller, :mod:`vdlab.abs_bench.select_low_bound`);
 - utilisation: ε = z_AL / k_M >= 0.80 wherever ABS off locks a wheel (UNECE R13 Annex 13);
 - no lock: no wheel locked for more than 0.1 s above the ECU's cut-out speed.
 
@@ -26,7 +29,7 @@ import time
 
 from vdlab.abs_bench import load_preset
 from vdlab.abs_bench.conditions import apply_conditions
-from vdlab.abs_bench.envelope import EnvelopePoint, envelope, evaluate_point
+from vdlab.abs_bench.envelope import EnvelopePoint, envelope, evaluate_group, evaluate_point
 from vdlab.abs_bench.layout import WHEEL_LABELS
 from vdlab.abs_bench.utilisation import adhesion_utilisation
 from vdlab.tyres.longitudinal import SURFACE_NAMES, surface
@@ -46,6 +49,8 @@ def pattern_loads(pattern: str, load: float) -> dict:
 
 
 def grid(quick: bool, surfaces=SURFACES):
+    """Groups of points that differ only in the control pressure [bar] (one
+    :func:`evaluate_group` each): ``((surface, (pattern, select), load, speed), pressures)``."""
     loads = (1000.0, 2500.0, 4000.0, 5000.0) if not quick else (1000.0, 4000.0)
     speeds = (5.0, 10.0, 15.0, 20.0, 25.0) if not quick else (5.0, 14.0, 25.0)
     pressures = (2.0, 4.0, 6.0, 8.0) if not quick else (4.0, 8.0)
@@ -56,7 +61,7 @@ def grid(quick: bool, surfaces=SURFACES):
     ]
     if quick:
         cases = [("even", "low"), ("left-right", "high"), ("axle", "individual"), ("axle", "low")]
-    return itertools.product(surfaces, cases, loads, speeds, pressures)
+    return [(group, pressures) for group in itertools.product(surfaces, cases, loads, speeds)]
 
 
 def _surfaces(argv) -> tuple:
@@ -74,49 +79,28 @@ def main() -> None:
     quick = "--quick" in sys.argv
     surfaces = _surfaces(sys.argv)
     rig = load_preset("paper-rig").replace(end_time=200.0)
-    worst = {}
-    missing = 0
+    worst: dict = {}
     count = 0
-    cache: dict = {}
     start = time.perf_counter()
     log = None
     if "--points" in sys.argv:
         # every point, one CSV row each, for the docs' tables
         log = open(sys.argv[sys.argv.index("--points") + 1], "w")  # noqa: SIM115
-        print("surface,pattern,select,load,speed,pressure,lateness,epsilon,off_locks,longest_lock",
-              file=log)  # fmt: skip
+        print("surface,pattern,select,load,speed,pressure,lateness,epsilon,off_locks,longest_lock,"
+              "select_low_allowance", file=log)  # fmt: skip
     print("points missing a requirement:")
-    for name, (pattern, select), load, speed, pressure in grid(quick, surfaces):
-        point_rig = apply_conditions(
+    for (name, (pattern, select), load, speed), pressures in grid(quick, surfaces):
+        group_rig = apply_conditions(
             rig, surface=name, select=select, rear_select=select, initial_speed=speed,
-            control_pressure=pressure * 1e5, wheel_loads=pattern_loads(pattern, load),
+            wheel_loads=pattern_loads(pattern, load),
         )  # fmt: skip
-        point = EnvelopePoint(x=load, y=pressure, **evaluate_point(point_rig, cache))
-        count += 1
-        if log is not None:
-            print(name, pattern, select, load, speed, pressure, point.lateness, point.epsilon,
-                  point.abs_off_locks, point.longest_lock, sep=",", file=log, flush=True)  # fmt: skip
-        tag = f"{name:17s} {pattern:10s} {select:10s} F={load:5.0f} N v0={speed:4.1f} p={pressure:3.1f}"
-        for key, value in (
-            ("lateness", point.lateness),
-            ("epsilon", point.epsilon if point.abs_off_locks else None),
-            ("longest_lock", point.longest_lock),
-        ):
-            if value is None:
-                continue
-            better = min if key == "epsilon" else max
-            if key not in worst or better(value, worst[key][0]) == value:
-                worst[key] = (value, tag)
-        if not (point.meets_not_later and point.meets_utilisation and point.meets_no_lock):
-            missing += 1
-            print(
-                f"  {tag}: lateness {point.lateness:6.2f}, epsilon "
-                f"{'-' if point.epsilon is None else f'{point.epsilon:.3f}'} "
-                f"(off locks: {point.abs_off_locks}), longest lock {point.longest_lock:.3f} s",
-                flush=True,
-            )
+        group = [apply_conditions(group_rig, control_pressure=p * 1e5) for p in pressures]
+        for pressure, fields in zip(pressures, evaluate_group(group), strict=True):
+            count += 1
+            _report(EnvelopePoint(x=load, y=pressure, **fields), log, worst, name, pattern,
+                    select, load, speed, pressure)  # fmt: skip
     elapsed = time.perf_counter() - start
-    print(f"\n{count} points, {missing} missing a requirement, {elapsed:.0f} s")
+    print(f"\n{count} points, {worst.get('missing', 0)} missing a requirement, {elapsed:.0f} s")
     print("worst point of each requirement:")
     for key, label in (
         ("lateness", "not later (at most 1):       "),
@@ -130,6 +114,33 @@ def main() -> None:
         _utilisation_table(rig, surfaces)
     if "--skip-heat-map" not in sys.argv:
         _heat_map_time(rig)
+
+
+def _report(point, log, worst, name, pattern, select, load, speed, pressure) -> None:
+    """Log one point, keep the worst of each requirement and print it if it misses one."""
+    if log is not None:
+        print(name, pattern, select, load, speed, pressure, point.lateness, point.epsilon,
+              point.abs_off_locks, point.longest_lock, point.select_low_allowance, sep=",",
+              file=log, flush=True)  # fmt: skip
+    tag = f"{name:17s} {pattern:10s} {select:10s} F={load:5.0f} N v0={speed:4.1f} p={pressure:3.1f}"
+    for key, value in (
+        ("lateness", point.lateness),
+        ("epsilon", point.epsilon if point.abs_off_locks else None),
+        ("longest_lock", point.longest_lock),
+    ):
+        if value is None:
+            continue
+        better = min if key == "epsilon" else max
+        if key not in worst or better(value, worst[key][0]) == value:
+            worst[key] = (value, tag)
+    if not (point.meets_not_later and point.meets_utilisation and point.meets_no_lock):
+        worst["missing"] = worst.get("missing", 0) + 1
+        print(
+            f"  {tag}: lateness {point.lateness:6.2f}, epsilon "
+            f"{'-' if point.epsilon is None else f'{point.epsilon:.3f}'} "
+            f"(off locks: {point.abs_off_locks}), longest lock {point.longest_lock:.3f} s",
+            flush=True,
+        )
 
 
 def _utilisation_table(rig, surfaces) -> None:

@@ -8,7 +8,9 @@ an anti-lock system must meet everywhere on the rig are checked per point
 
 - **not later**: with ABS the drums stop no later and no farther than without, within one
   ECU cycle or 1 % (whichever is larger) — where the conventional brake locks no wheel,
-  the ECU must stay out;
+  the ECU must stay out; a select-low pair of unequal wheels may be later by what
+  select-low costs even an ideal controller (the closed-form bound of
+  :mod:`vdlab.abs_bench.select_low_bound`, :attr:`EnvelopePoint.select_low_allowance`);
 - **utilisation**: ε = z_AL / k_M ≥ :data:`MINIMUM_EPSILON` wherever ABS off locks a
   wheel (UNECE R13 Annex 13 asks 0.75 [7]);
 - **no lock**: no wheel the ECU governs stays locked longer than :data:`LONGEST_LOCK`
@@ -34,6 +36,7 @@ from vdlab.abs_bench.envelope_runs import (
 )
 from vdlab.abs_bench.layout import MODULATOR_WHEEL_INDICES, WHEEL_LABELS
 from vdlab.abs_bench.parameters import RigParameters
+from vdlab.abs_bench.select_low_bound import select_low_bound
 from vdlab.abs_bench.utilisation import (
     PRESSURE_TOLERANCE,
     SweepSample,
@@ -121,6 +124,10 @@ class EnvelopePoint:
         The ECU cycle [s], for the "not later" tolerance.
     initial_speed : float
         [m/s], for the distance tolerance.
+    select_low_allowance : float
+        ``(ideal force) / (select-low bound)`` >= 1 (:mod:`~vdlab.abs_bench.select_low_bound`):
+        "not later" compares ABS on with ABS off's stopping time and distance times this
+        (1 unless a select-low pair has unequal wheels) [-].
     """
 
     x: float
@@ -136,6 +143,7 @@ class EnvelopePoint:
     longest_lock: float
     cycle_time: float
     initial_speed: float
+    select_low_allowance: float = 1.0
 
     @property
     def distance_gain(self) -> float:
@@ -144,20 +152,24 @@ class EnvelopePoint:
 
     @property
     def lateness(self) -> float:
-        """How much later or farther ABS on stops than ABS off, in units of the allowed
-        tolerance [-]; at most 1 meets the requirement (inf if only ABS on failed to
-        stop)."""
+        """How much later or farther ABS on stops than ABS off (times
+        :attr:`select_low_allowance`), in units of the allowed tolerance [-]; at most 1
+        meets the requirement (inf if only ABS on failed to stop)."""
         if self.stopping_time_on is None:
             return 0.0 if self.stopping_time_off is None else math.inf
         if self.stopping_time_off is None:
             return -math.inf
-        time_tolerance = max(self.cycle_time, RELATIVE_TOLERANCE * self.stopping_time_off)
+        # a select-low ECU stops at best at its bound; an ideal brake at the ideal one:
+        # ABS on must use its bound at least as well as ABS off uses the adhesion
+        time_off = self.select_low_allowance * self.stopping_time_off
+        distance_off = self.select_low_allowance * self.stopping_distance_off
+        time_tolerance = max(self.cycle_time, RELATIVE_TOLERANCE * time_off)
         distance_tolerance = max(
-            RELATIVE_TOLERANCE * self.stopping_distance_off, self.initial_speed * self.cycle_time
+            RELATIVE_TOLERANCE * distance_off, self.initial_speed * self.cycle_time
         )
         return max(
-            (self.stopping_time_on - self.stopping_time_off) / time_tolerance,
-            (self.stopping_distance_on - self.stopping_distance_off) / distance_tolerance,
+            (self.stopping_time_on - time_off) / time_tolerance,
+            (self.stopping_distance_on - distance_off) / distance_tolerance,
         )
 
     @property
@@ -195,6 +207,7 @@ class EnvelopePoint:
             "meets_not_later": self.meets_not_later,
             "meets_utilisation": self.meets_utilisation,
             "meets_no_lock": self.meets_no_lock,
+            "select_low_allowance": self.select_low_allowance,
         }
 
 
@@ -302,10 +315,10 @@ def evaluate_point(rig: RigParameters, k_cache: dict | None = None) -> dict:
     cache = k_cache if k_cache is not None else {}
     if key not in cache:
         cache[key] = adhesion_coefficient(rig)[0]
-    return _fields(rig, on, off.metrics, cache[key])
+    return _fields(rig, on, off.metrics, cache[key], select_low_bound(rig).allowance)
 
 
-def _fields(rig, on, off_metrics, k_peak) -> dict:
+def _fields(rig, on, off_metrics, k_peak, allowance) -> dict:
     z_abs = braking_rate(on)
     epsilon = None if z_abs is None or not k_peak > 0.0 else z_abs / k_peak
     return {
@@ -320,6 +333,7 @@ def _fields(rig, on, off_metrics, k_peak) -> dict:
         "longest_lock": longest_lock(on, rig.ecu.cutout_speed),
         "cycle_time": rig.ecu.cycle_time,
         "initial_speed": rig.initial_speed,
+        "select_low_allowance": allowance,
     }
 
 
@@ -361,7 +375,9 @@ def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE
         rigs[0], samples, pressure_tolerance, guess=lock_pressure_guess(rigs[0]),
         end_at_lock=True,
     )[0]  # fmt: skip
-    return [_fields(rig, on, off_metrics, k_peak) for rig, on, off_metrics in runs]
+    # loads, surfaces and select modes are the group's own: one bound for all its points
+    allowance = select_low_bound(rigs[0]).allowance
+    return [_fields(rig, on, off_metrics, k_peak, allowance) for rig, on, off_metrics in runs]
 
 
 @dataclass(frozen=True)
