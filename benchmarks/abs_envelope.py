@@ -12,7 +12,9 @@ of one condition together, :func:`vdlab.abs_bench.envelope.evaluate_group`) and 
 
 - not later: ABS on stops no later and no farther than ABS off, within one ECU cycle or 1 %
   (a select-low pair of unequal wheels: than ABS off times what select-low costs an ideal
-  controller, :mod:`vdlab.abs_bench.select_low_bound`);
+  controller, :mod:`vdlab.abs_bench.select_low_bound`; on a surface whose locked friction
+  is above 0.80 of its peak: than ABS off times what the utilisation requirement allows,
+  :mod:`vdlab.abs_bench.locked_friction_bound`);
 - utilisation: ε = z_AL / k_M >= 0.80 wherever ABS off locks a wheel (UNECE R13 Annex 13);
 - no lock: no wheel locked for more than 0.1 s above the ECU's cut-out speed.
 
@@ -87,7 +89,7 @@ def main() -> None:
         # every point, one CSV row each, for the docs' tables
         log = open(sys.argv[sys.argv.index("--points") + 1], "w")  # noqa: SIM115
         print("surface,pattern,select,load,speed,pressure,lateness,epsilon,off_locks,longest_lock,"
-              "select_low_allowance", file=log)  # fmt: skip
+              "select_low_allowance,locked_allowance", file=log)  # fmt: skip
     print("points missing a requirement:")
     for (name, (pattern, select), load, speed), pressures in grid(quick, surfaces):
         group_rig = apply_conditions(
@@ -120,7 +122,7 @@ def _report(point, log, worst, name, pattern, select, load, speed, pressure) -> 
     """Log one point, keep the worst of each requirement and print it if it misses one."""
     if log is not None:
         print(name, pattern, select, load, speed, pressure, point.lateness, point.epsilon,
-              point.abs_off_locks, point.longest_lock, point.select_low_allowance, sep=",",
+              point.abs_off_locks, point.longest_lock, point.select_low_allowance, point.locked_allowance, sep=",",
               file=log, flush=True)  # fmt: skip
     tag = f"{name:17s} {pattern:10s} {select:10s} F={load:5.0f} N v0={speed:4.1f} p={pressure:3.1f}"
     for key, value in (

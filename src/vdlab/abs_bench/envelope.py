@@ -10,7 +10,10 @@ an anti-lock system must meet everywhere on the rig are checked per point
   ECU cycle or 1 % (whichever is larger) — where the conventional brake locks no wheel,
   the ECU must stay out; a select-low pair of unequal wheels may be later by what
   select-low costs even an ideal controller (the closed-form bound of
-  :mod:`vdlab.abs_bench.select_low_bound`, :attr:`EnvelopePoint.select_low_allowance`);
+  :mod:`vdlab.abs_bench.select_low_bound`, :attr:`EnvelopePoint.select_low_allowance`),
+  and on a surface whose locked friction is above ε_min of its peak by what the utilisation
+  requirement itself allows (:mod:`vdlab.abs_bench.locked_friction_bound`,
+  :attr:`EnvelopePoint.locked_allowance`);
 - **utilisation**: ε = z_AL / k_M ≥ :data:`MINIMUM_EPSILON` wherever ABS off locks a
   wheel (UNECE R13 Annex 13 asks 0.75 [7]);
 - **no lock**: no wheel the ECU governs stays locked longer than :data:`LONGEST_LOCK`
@@ -35,6 +38,7 @@ from vdlab.abs_bench.envelope_runs import (
     stop_summary,
 )
 from vdlab.abs_bench.layout import MODULATOR_WHEEL_INDICES, WHEEL_LABELS
+from vdlab.abs_bench.locked_friction_bound import MINIMUM_EPSILON, locked_friction_allowance
 from vdlab.abs_bench.parameters import RigParameters
 from vdlab.abs_bench.select_low_bound import select_low_bound
 from vdlab.abs_bench.utilisation import (
@@ -57,10 +61,6 @@ ENVELOPE_AXES = {
 MAX_ENVELOPE_POINTS = 2500
 """Most grid points of one envelope [-] (a 50 × 50 grid; each point is two full stops and,
 for each new load pattern or speed, a pressure sweep)."""
-
-MINIMUM_EPSILON = 0.80
-"""The adhesion utilisation required wherever ABS off locks a wheel [-] (stricter than
-R13's 0.75 [7])."""
 
 LONGEST_LOCK = 0.1
 """The longest a wheel may stay locked above the ECU's cut-out speed [s]."""
@@ -128,6 +128,11 @@ class EnvelopePoint:
         ``(ideal force) / (select-low bound)`` >= 1 (:mod:`~vdlab.abs_bench.select_low_bound`):
         "not later" compares ABS on with ABS off's stopping time and distance times this
         (1 unless a select-low pair has unequal wheels) [-].
+    locked_allowance : float
+        ``(Σ μ_locked F_z + drag) / (ε_min Σ μ_peak F_z + drag)`` >= 1
+        (:mod:`~vdlab.abs_bench.locked_friction_bound`): on a surface whose locked friction
+        is above ε_min of its peak, how much later than locked wheels the utilisation
+        requirement lets ABS on stop; "not later" uses the larger of the two allowances [-].
     """
 
     x: float
@@ -144,6 +149,13 @@ class EnvelopePoint:
     cycle_time: float
     initial_speed: float
     select_low_allowance: float = 1.0
+    locked_allowance: float = 1.0
+
+    @property
+    def allowance(self) -> float:
+        """The factor on ABS off's stop that "not later" compares with: the larger of
+        :attr:`select_low_allowance` and :attr:`locked_allowance` [-]."""
+        return max(self.select_low_allowance, self.locked_allowance)
 
     @property
     def distance_gain(self) -> float:
@@ -153,7 +165,7 @@ class EnvelopePoint:
     @property
     def lateness(self) -> float:
         """How much later or farther ABS on stops than ABS off (times
-        :attr:`select_low_allowance`), in units of the allowed tolerance [-]; at most 1
+        :attr:`allowance`), in units of the allowed tolerance [-]; at most 1
         meets the requirement (inf if only ABS on failed to stop)."""
         if self.stopping_time_on is None:
             return 0.0 if self.stopping_time_off is None else math.inf
@@ -161,8 +173,8 @@ class EnvelopePoint:
             return -math.inf
         # a select-low ECU stops at best at its bound; an ideal brake at the ideal one:
         # ABS on must use its bound at least as well as ABS off uses the adhesion
-        time_off = self.select_low_allowance * self.stopping_time_off
-        distance_off = self.select_low_allowance * self.stopping_distance_off
+        time_off = self.allowance * self.stopping_time_off
+        distance_off = self.allowance * self.stopping_distance_off
         time_tolerance = max(self.cycle_time, RELATIVE_TOLERANCE * time_off)
         distance_tolerance = max(
             RELATIVE_TOLERANCE * distance_off, self.initial_speed * self.cycle_time
@@ -208,6 +220,7 @@ class EnvelopePoint:
             "meets_utilisation": self.meets_utilisation,
             "meets_no_lock": self.meets_no_lock,
             "select_low_allowance": self.select_low_allowance,
+            "locked_allowance": self.locked_allowance,
         }
 
 
@@ -315,10 +328,11 @@ def evaluate_point(rig: RigParameters, k_cache: dict | None = None) -> dict:
     cache = k_cache if k_cache is not None else {}
     if key not in cache:
         cache[key] = adhesion_coefficient(rig)[0]
-    return _fields(rig, on, off.metrics, cache[key], select_low_bound(rig).allowance)
+    return _fields(rig, on, off.metrics, cache[key], select_low_bound(rig).allowance,
+                   locked_friction_allowance(rig))  # fmt: skip
 
 
-def _fields(rig, on, off_metrics, k_peak, allowance) -> dict:
+def _fields(rig, on, off_metrics, k_peak, allowance, locked_allowance) -> dict:
     z_abs = braking_rate(on)
     epsilon = None if z_abs is None or not k_peak > 0.0 else z_abs / k_peak
     return {
@@ -334,6 +348,7 @@ def _fields(rig, on, off_metrics, k_peak, allowance) -> dict:
         "cycle_time": rig.ecu.cycle_time,
         "initial_speed": rig.initial_speed,
         "select_low_allowance": allowance,
+        "locked_allowance": locked_allowance,
     }
 
 
@@ -377,7 +392,9 @@ def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE
     )[0]  # fmt: skip
     # loads, surfaces and select modes are the group's own: one bound for all its points
     allowance = select_low_bound(rigs[0]).allowance
-    return [_fields(rig, on, off_metrics, k_peak, allowance) for rig, on, off_metrics in runs]
+    locked = locked_friction_allowance(rigs[0])
+    return [_fields(rig, on, off_metrics, k_peak, allowance, locked)
+            for rig, on, off_metrics in runs]  # fmt: skip
 
 
 @dataclass(frozen=True)
