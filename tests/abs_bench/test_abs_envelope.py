@@ -7,13 +7,19 @@ points; here a reduced grid keeps the three requirements of
 locked wheels are checked for the reason docs/abs.md gives.
 """
 
+import dataclasses
 import itertools
 
 import pytest
 
 from vdlab.abs_bench import envelope
 from vdlab.abs_bench.conditions import apply_conditions
-from vdlab.abs_bench.envelope import EnvelopePoint, evaluate_point
+from vdlab.abs_bench.envelope import (
+    HEAT_MAP_TIME_STEP,
+    EnvelopePoint,
+    evaluate_point,
+    plan_envelope,
+)
 from vdlab.abs_bench.layout import WHEEL_LABELS
 
 GRID_SURFACES = ("drum", "asphalt-dry", "asphalt-wet", "snow", "concrete-dry", "cobblestone-wet")
@@ -72,7 +78,9 @@ def test_a_surface_whose_locked_friction_is_near_its_peak_favours_locked_wheels(
     # braked at 0.915 of the best rate from the first tenth of a second; the ABS reaches
     # about 0.95 of it, but from 5 m/s its first cycle (the release that keeps the wheels
     # turning) is a large part of the stop and costs more than it gains back: it stops a
-    # little later (from 10 m/s on it catches up, within the tolerance).
+    # little later (from 10 m/s on it catches up, within the tolerance). The utilisation
+    # requirement (0.80) itself allows that: "not later" compares with ABS off times
+    # (0.915 F + drag) / (0.80 F + drag) there (vdlab.abs_bench.locked_friction_bound).
     common = dict(surface="magic-formula-dry", vertical_load=4000.0, control_pressure=8e5)
     slow = _point(paper_rig, initial_speed=5.0, **common)
     faster = _point(paper_rig, initial_speed=10.0, **common)
@@ -80,8 +88,10 @@ def test_a_surface_whose_locked_friction_is_near_its_peak_favours_locked_wheels(
     ratio = rig.friction.locked() / rig.friction.peak()[1]
     assert ratio > 0.9
     assert slow.epsilon > ratio  # better than a locked wheel while it cycles ...
-    assert not slow.meets_not_later  # ... later overall from 5 m/s,
+    # ... later overall from 5 m/s than ABS off alone,
+    assert dataclasses.replace(slow, locked_allowance=1.0).lateness > 1.0
     assert slow.stopping_distance_on < 1.05 * slow.stopping_distance_off  # by under 5 %
+    assert slow.locked_allowance > 1.1 and slow.meets_not_later  # within the allowance
     assert faster.meets_not_later
 
 
@@ -115,3 +125,17 @@ def test_an_envelope_over_two_inputs(paper_rig):
     assert result.points[3].distance_gain > 0.3
     worst = result.worst()
     assert worst["lateness"][0] <= 1.0 and worst["longest_lock"][0] <= 0.1
+
+
+def test_the_preview_step_coarsens_every_point_only_where_the_rig_allows_it(paper_rig):
+    axes = (("vertical_load", [2000.0, 4000.0]), ("control_pressure", [4e5, 8e5]))
+    plan = plan_envelope(paper_rig, *axes, preview_time_step=HEAT_MAP_TIME_STEP)
+    assert {rig.time_step for rig in plan.rigs} == {HEAT_MAP_TIME_STEP}
+    assert {rig.ecu.cycle_time for rig in plan.rigs} == {paper_rig.ecu.cycle_time}
+    # a 2.5 ms ECU cycle is no multiple of 1 ms: the rig's own step stays
+    odd = paper_rig.replace(ecu__cycle_time=2.5e-3, output_step=2.5e-4)
+    plan = plan_envelope(odd, *axes, preview_time_step=HEAT_MAP_TIME_STEP)
+    assert {rig.time_step for rig in plan.rigs} == {paper_rig.time_step}
+    # a step finer than the rig's is no preview
+    plan = plan_envelope(paper_rig, *axes, preview_time_step=1e-4)
+    assert {rig.time_step for rig in plan.rigs} == {paper_rig.time_step}

@@ -7,7 +7,7 @@ import pytest
 from page_actions import commit
 
 from vdlab.abs_bench.conditions import apply_conditions
-from vdlab.abs_bench.envelope import evaluate_point
+from vdlab.abs_bench.envelope import HEAT_MAP_TIME_STEP, evaluate_point
 from vdlab.gui.abs_page import AbsPage
 from vdlab.gui.abs_report import abs_section
 from vdlab.gui.abs_state import AbsSession
@@ -79,15 +79,19 @@ def test_a_bad_heat_map_field_is_shown_with_its_label_and_unit(page):
 def test_the_heat_map_cells_are_the_core_points(page, small_map):
     assert small_map.finished and small_map.done_points == 6
     assert 'data-done="6"' in page.experiments.map_progress.object
-    # a second way: the point at 4000 N, 8 bar evaluated on its own with full runs
-    rig = apply_conditions(page.state.validate(), vertical_load=4000.0, control_pressure=8e5)
+    # a second way: the point at 4000 N, 8 bar evaluated on its own with full runs, at the
+    # map's preview step (its accuracy against the rig's step: HEAT_MAP_TIME_STEP's docstring)
+    rig = apply_conditions(page.state.validate(), vertical_load=4000.0, control_pressure=8e5,
+                           time_step=HEAT_MAP_TIME_STEP)  # fmt: skip
     alone = evaluate_point(rig, {})
     gain = small_map.grid("gain")[1, 2]
     # the heat map's ABS-off stop is the locked slide in closed form: within 1 cm
     assert gain == pytest.approx(
         alone["stopping_distance_off"] - alone["stopping_distance_on"], abs=0.01
     )
-    assert small_map.grid("epsilon")[1, 2] == pytest.approx(alone["epsilon"], rel=1e-3)
+    # the map's sweep and R13's full one bracket the lock pressure to 5 mbar each, at other
+    # pressures: k_M within 0.1 % at the rig's step, 0.2 % at the coarser preview step
+    assert small_map.grid("epsilon")[1, 2] == pytest.approx(alone["epsilon"], rel=2e-3)
     data = page.experiments.map_source.data
     assert len(data["gain"]) == 6 and data["epsilon_text"][5] == f"{alone['epsilon']:.2f}"
 

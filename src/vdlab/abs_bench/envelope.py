@@ -68,6 +68,16 @@ LONGEST_LOCK = 0.1
 ENVELOPE_PRESSURE_TOLERANCE = PRESSURE_TOLERANCE
 """Width [Pa] to which an envelope's pressure sweep brackets the lock pressure."""
 
+HEAT_MAP_TIME_STEP = 1.0e-3
+"""The integration step of the ABS page's heat map [s], 4 × the paper rig's 0.25 ms: the
+9 × 7 map in a third to a half of the time. Against the full step over the 9 × 7
+load × pressure grid of the paper rig on drum, asphalt-dry, snow, magic-formula-dry and
+cobblestone-wet (``benchmarks/abs_heat_map.py``): the distance gain within 0.03, ε within
+0.08, the ABS-off stop within 2.6 %, k_M within 1.1 %, no requirement's verdict changed.
+That is the size of the ECU's own sensitivity: a 0.1 % change of the loads at the full
+step moves the gain by up to 0.05 and ε by up to 0.16 (one threshold crossed a cycle
+earlier changes a whole ABS cycle). The CLI's envelope keeps the rig's step."""
+
 RELATIVE_TOLERANCE = 0.01
 """ABS on may stop this much later or farther than ABS off, as a fraction [-] (or one ECU
 cycle, or the distance covered in one, whichever is larger)."""
@@ -434,9 +444,22 @@ class EnvelopePlan:
         return EnvelopeResult(self.x_name, self.x_values, self.y_name, self.y_values, points)
 
 
-def plan_envelope(rig: RigParameters, x: tuple, y: tuple | None = None) -> EnvelopePlan:
+def plan_envelope(
+    rig: RigParameters, x: tuple, y: tuple | None = None, preview_time_step: float | None = None
+) -> EnvelopePlan:
     """The grid of :func:`envelope` (checked against :data:`MAX_ENVELOPE_POINTS`), with
-    its points grouped by pressure sweep."""
+    its points grouped by pressure sweep.
+
+    ``preview_time_step`` [s], if given and coarser than the rig's integration step,
+    replaces it in every point (the page's preview, :data:`HEAT_MAP_TIME_STEP`) — unless
+    the rig's ECU cycle or output step is no whole multiple of it: then the rig's step
+    stays.
+    """
+    if preview_time_step is not None and preview_time_step > rig.time_step:
+        try:
+            rig = rig.replace(time_step=preview_time_step)
+        except ParameterError:
+            pass  # the cycle or output step is no multiple of the preview step
     x_name, x_values = x[0], _check_axis(*x)
     y_name, y_values = (None, ()) if y is None else (y[0], _check_axis(*y))
     if y_name is not None and y_name == x_name:
@@ -472,6 +495,7 @@ def envelope(
     y: tuple | None = None,
     progress=None,
     pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE,
+    preview_time_step: float | None = None,
 ) -> EnvelopeResult:
     """ABS on against ABS off over a grid of one or two inputs.
 
@@ -487,13 +511,17 @@ def envelope(
     pressure_tolerance : float
         Width [Pa] to which R13's pressure sweep brackets the lock pressure (default
         :data:`ENVELOPE_PRESSURE_TOLERANCE`).
+    preview_time_step : float, optional
+        A coarser integration step for every run [s] (:func:`plan_envelope`; default the
+        rig's own; :data:`HEAT_MAP_TIME_STEP` for a quick preview, its accuracy stated
+        there).
 
     Raises
     ------
     WorkBudgetError
         More than :data:`MAX_ENVELOPE_POINTS` points.
     """
-    plan = plan_envelope(rig, x, y)
+    plan = plan_envelope(rig, x, y, preview_time_step)
     fields: list = [None] * len(plan.rigs)
     done = 0
     for group in plan.groups:
@@ -517,6 +545,7 @@ def _apply(rig, changes):
 
 __all__ = [
     "ENVELOPE_AXES",
+    "HEAT_MAP_TIME_STEP",
     "EnvelopePlan",
     "EnvelopePoint",
     "EnvelopeResult",

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from vdlab.abs_bench.envelope import EnvelopePoint, plan_envelope
+from vdlab.abs_bench.envelope import HEAT_MAP_TIME_STEP, EnvelopePoint, plan_envelope
 from vdlab.errors import ParameterError, VdlabInputError
 from vdlab.gui.fields import FieldSpec, one_line
 from vdlab.units import PA_PER_BAR
@@ -112,7 +112,8 @@ class HeatMapSettings:
             scale = MAP_AXES[key][2]
             axes.append((CORE_AXES[key], [v * scale for v in values]))
         try:
-            return plan_envelope(rig, axes[0], axes[1])
+            # the preview step: a third to a half of the time, accuracy in its docstring
+            return plan_envelope(rig, axes[0], axes[1], preview_time_step=HEAT_MAP_TIME_STEP)
         except VdlabInputError as error:
             self.errors["map_x"] = one_line(error)
             return None
