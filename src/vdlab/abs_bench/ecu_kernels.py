@@ -534,8 +534,11 @@ def ecu_cycle(
         if select == SELECT_LOW:
             common = max(requests[a], requests[b])
             if select_limit > 0.0:
+                # capped as lam1 and lam2 are: near the cut-out speed the speed difference
+                # would lift the limit past 1, and a locked wheel would never govern
+                limit = min(select_limit + slip_offset, 0.5 * (1.0 + select_limit))
                 common = _modified_select_low(a, b, requests, wheel_codes, wheel_values,
-                                              select_limit + slip_offset)  # fmt: skip
+                                              limit)  # fmt: skip
         else:
             common = min(requests[a], requests[b])
         # the wheel whose request the modulator follows times the pair's pulses (when both

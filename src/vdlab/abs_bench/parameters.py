@@ -191,7 +191,7 @@ class EcuParameters:
 
     enabled: bool = True
     cycle_time: float = 0.005
-    deceleration_threshold: float = 8.0
+    deceleration_threshold: float = 5.0
     acceleration_threshold: float = 4.0
     strong_acceleration_threshold: float = 30.0
     slip_threshold: float = 0.10
