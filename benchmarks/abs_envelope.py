@@ -31,7 +31,13 @@ import time
 
 from vdlab.abs_bench import load_preset
 from vdlab.abs_bench.conditions import apply_conditions
-from vdlab.abs_bench.envelope import EnvelopePoint, envelope, evaluate_group, evaluate_point
+from vdlab.abs_bench.envelope import (
+    HEAT_MAP_TIME_STEP,
+    EnvelopePoint,
+    envelope,
+    evaluate_group,
+    evaluate_point,
+)
 from vdlab.abs_bench.layout import WHEEL_LABELS
 from vdlab.abs_bench.utilisation import adhesion_utilisation
 from vdlab.tyres.longitudinal import SURFACE_NAMES, surface
@@ -171,10 +177,19 @@ def _heat_map_time(rig) -> None:
         ("control_pressure", [2e5 + 1e5 * k for k in range(7)]),
     )
     heat_map = time.perf_counter() - started
+    started = time.perf_counter()
+    envelope(
+        one,
+        ("vertical_load", [1000.0 + 500.0 * k for k in range(9)]),
+        ("control_pressure", [2e5 + 1e5 * k for k in range(7)]),
+        preview_time_step=HEAT_MAP_TIME_STEP,
+    )
+    preview = time.perf_counter() - started
     print(
-        f"\nheat map 9 x 7 (load x pressure, paper rig): {heat_map:.2f} s, against "
-        f"{single * 1e3:.0f} ms for one point with its pressure sweep ({heat_map / single:.0f}x; "
-        "target about 1 s)"
+        f"\nheat map 9 x 7 (load x pressure, paper rig): {heat_map:.2f} s at the rig's step, "
+        f"{preview:.2f} s at the page's preview step, one process, against "
+        f"{single * 1e3:.0f} ms for one point with its pressure sweep ({heat_map / single:.1f}x, "
+        f"{preview / single:.1f}x; target about 1 s; benchmarks/abs_heat_map.py for the pool)"
     )
 
 
