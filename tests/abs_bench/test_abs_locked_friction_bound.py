@@ -71,3 +71,20 @@ def test_locked_wheels_beat_a_compliant_abs_there_and_the_allowance_applies(pape
     # costs more than that gains on so short a stop: later than ABS off by itself
     assert point.epsilon > _magic_formula_locked()
     assert dataclasses.replace(point, locked_allowance=1.0).lateness > 1.0
+
+
+def test_the_two_allowances_multiply(paper_rig):
+    # magic-formula-dry, sides 2:1 under select-low: a select-low ECU at 0.80 of its bound
+    # against locked wheels, F_locked / (0.80 F_select) = (F_locked / 0.80 F_ideal) x
+    # (F_ideal / F_select) when the drag is left out
+    loads = {w: 1000.0 if w[1] == "l" else 500.0 for w in ("1l", "1r", "2l", "2r", "3l", "3r")}
+    rig = apply_conditions(
+        paper_rig, surface="magic-formula-dry", wheel_loads=loads, initial_speed=5.0,
+        control_pressure=8e5, end_time=20.0,
+    )  # fmt: skip
+    point = EnvelopePoint(x=0.0, y=0.0, **evaluate_point(rig, {}))
+    assert point.select_low_allowance > 1.0 and point.locked_allowance > 1.0
+    assert point.allowance == pytest.approx(
+        point.select_low_allowance * point.locked_allowance, rel=1e-12
+    )
+    assert point.meets_not_later

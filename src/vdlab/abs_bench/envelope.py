@@ -142,7 +142,7 @@ class EnvelopePoint:
         ``(Σ μ_locked F_z + drag) / (ε_min Σ μ_peak F_z + drag)`` >= 1
         (:mod:`~vdlab.abs_bench.locked_friction_bound`): on a surface whose locked friction
         is above ε_min of its peak, how much later than locked wheels the utilisation
-        requirement lets ABS on stop; "not later" uses the larger of the two allowances [-].
+        requirement lets ABS on stop; "not later" uses the product of the two [-].
     """
 
     x: float
@@ -163,9 +163,11 @@ class EnvelopePoint:
 
     @property
     def allowance(self) -> float:
-        """The factor on ABS off's stop that "not later" compares with: the larger of
-        :attr:`select_low_allowance` and :attr:`locked_allowance` [-]."""
-        return max(self.select_low_allowance, self.locked_allowance)
+        """The factor on ABS off's stop that "not later" compares with:
+        :attr:`select_low_allowance` × :attr:`locked_allowance` [-] (an ABS that uses its
+        select-low bound at 0.80 against locked wheels: F_locked / (0.80 F_select), each
+        factor 1 where its case does not apply)."""
+        return self.select_low_allowance * self.locked_allowance
 
     @property
     def distance_gain(self) -> float:

@@ -17,8 +17,9 @@ Of the shipped surfaces with a friction peak only ``magic-formula-dry`` (μ_lock
 μ_peak = 0.915, allowance 1.14) is such a surface (``ice``, flat, has no peak to regulate
 to: its allowance is the whole 1/ε_min); on every other one the allowance is 1 and ABS on must beat the
 locked wheels outright. The envelope (:mod:`vdlab.abs_bench.envelope`) compares ABS on with
-ABS off times this allowance (or the select-low one, whichever is larger): there physics,
-not the ECU, favours locked wheels.
+ABS off times this allowance (times the select-low one,
+:mod:`vdlab.abs_bench.select_low_bound`: a select-low ECU at 0.80 of its own bound against
+locked wheels): there physics, not the ECU, favours locked wheels.
 """
 
 from __future__ import annotations
