@@ -1,8 +1,8 @@
 """ABS lab: the envelope requirements over the whole rig grid, and the heat map's speed.
 
-Run with ``uv run python benchmarks/abs_envelope.py`` (about an hour and a half on a
-shared two-core machine, most of it on snow, whose stops last up to a minute of simulated
-time; ``--quick`` runs a tenth of the grid; ``--surfaces drum,snow`` limits the surfaces;
+Run with ``uv run python benchmarks/abs_envelope.py`` (about five minutes on a shared
+two-core machine: 263 s for the eight surfaces but snow, 52 s for snow; ``--quick`` runs a
+tenth of the grid in under a minute; ``--surfaces drum,snow`` limits the surfaces;
 ``--skip-utilisation`` and ``--skip-heat-map`` leave out the last two parts;
 ``--points FILE`` writes every point as a CSV row). For every surface with
 μ_peak > μ_locked, per-wheel loads 1000-5000 N (even, left/right 2:1, axle to axle 2:1),
