@@ -8,7 +8,12 @@ an anti-lock system must meet everywhere on the rig are checked per point
 
 - **not later**: with ABS the drums stop no later and no farther than without, within one
   ECU cycle or 1 % (whichever is larger) — where the conventional brake locks no wheel,
-  the ECU must stay out;
+  the ECU must stay out; a select-low pair of unequal wheels may be later by what
+  select-low costs even an ideal controller (the closed-form bound of
+  :mod:`vdlab.abs_bench.select_low_bound`, :attr:`EnvelopePoint.select_low_allowance`),
+  and on a surface whose locked friction is above ε_min of its peak by what the utilisation
+  requirement itself allows (:mod:`vdlab.abs_bench.locked_friction_bound`,
+  :attr:`EnvelopePoint.locked_allowance`);
 - **utilisation**: ε = z_AL / k_M ≥ :data:`MINIMUM_EPSILON` wherever ABS off locks a
   wheel (UNECE R13 Annex 13 asks 0.75 [7]);
 - **no lock**: no wheel the ECU governs stays locked longer than :data:`LONGEST_LOCK`
@@ -26,7 +31,6 @@ import numpy as np
 
 from vdlab.abs_bench.conditions import apply_conditions
 from vdlab.abs_bench.envelope_runs import (
-    LOCKED_CUT_FRACTIONS,
     StopSummary,
     abs_off_stop,
     ecu_stayed_out,
@@ -34,7 +38,9 @@ from vdlab.abs_bench.envelope_runs import (
     stop_summary,
 )
 from vdlab.abs_bench.layout import MODULATOR_WHEEL_INDICES, WHEEL_LABELS
+from vdlab.abs_bench.locked_friction_bound import MINIMUM_EPSILON, locked_friction_allowance
 from vdlab.abs_bench.parameters import RigParameters
+from vdlab.abs_bench.select_low_bound import select_low_bound
 from vdlab.abs_bench.utilisation import (
     PRESSURE_TOLERANCE,
     SweepSample,
@@ -56,15 +62,21 @@ MAX_ENVELOPE_POINTS = 2500
 """Most grid points of one envelope [-] (a 50 × 50 grid; each point is two full stops and,
 for each new load pattern or speed, a pressure sweep)."""
 
-MINIMUM_EPSILON = 0.80
-"""The adhesion utilisation required wherever ABS off locks a wheel [-] (stricter than
-R13's 0.75 [7])."""
-
 LONGEST_LOCK = 0.1
 """The longest a wheel may stay locked above the ECU's cut-out speed [s]."""
 
 ENVELOPE_PRESSURE_TOLERANCE = PRESSURE_TOLERANCE
 """Width [Pa] to which an envelope's pressure sweep brackets the lock pressure."""
+
+HEAT_MAP_TIME_STEP = 1.0e-3
+"""The integration step of the ABS page's heat map [s], 4 × the paper rig's 0.25 ms: the
+9 × 7 map in a third to a half of the time. Against the full step over the 9 × 7
+load × pressure grid of the paper rig on drum, asphalt-dry, snow, magic-formula-dry and
+cobblestone-wet (``benchmarks/abs_heat_map.py``): the distance gain within 0.03, ε within
+0.08, the ABS-off stop within 2.6 %, k_M within 1.1 %, no requirement's verdict changed.
+That is the size of the ECU's own sensitivity: a 0.1 % change of the loads at the full
+step moves the gain by up to 0.05 and ε by up to 0.16 (one threshold crossed a cycle
+earlier changes a whole ABS cycle). The CLI's envelope keeps the rig's step."""
 
 RELATIVE_TOLERANCE = 0.01
 """ABS on may stop this much later or farther than ABS off, as a fraction [-] (or one ECU
@@ -122,6 +134,15 @@ class EnvelopePoint:
         The ECU cycle [s], for the "not later" tolerance.
     initial_speed : float
         [m/s], for the distance tolerance.
+    select_low_allowance : float
+        ``(ideal force) / (select-low bound)`` >= 1 (:mod:`~vdlab.abs_bench.select_low_bound`):
+        "not later" compares ABS on with ABS off's stopping time and distance times this
+        (1 unless a select-low pair has unequal wheels) [-].
+    locked_allowance : float
+        ``(Σ μ_locked F_z + drag) / (ε_min Σ μ_peak F_z + drag)`` >= 1
+        (:mod:`~vdlab.abs_bench.locked_friction_bound`): on a surface whose locked friction
+        is above ε_min of its peak, how much later than locked wheels the utilisation
+        requirement lets ABS on stop; "not later" uses the product of the two [-].
     """
 
     x: float
@@ -137,6 +158,16 @@ class EnvelopePoint:
     longest_lock: float
     cycle_time: float
     initial_speed: float
+    select_low_allowance: float = 1.0
+    locked_allowance: float = 1.0
+
+    @property
+    def allowance(self) -> float:
+        """The factor on ABS off's stop that "not later" compares with:
+        :attr:`select_low_allowance` × :attr:`locked_allowance` [-] (an ABS that uses its
+        select-low bound at 0.80 against locked wheels: F_locked / (0.80 F_select), each
+        factor 1 where its case does not apply)."""
+        return self.select_low_allowance * self.locked_allowance
 
     @property
     def distance_gain(self) -> float:
@@ -145,20 +176,24 @@ class EnvelopePoint:
 
     @property
     def lateness(self) -> float:
-        """How much later or farther ABS on stops than ABS off, in units of the allowed
-        tolerance [-]; at most 1 meets the requirement (inf if only ABS on failed to
-        stop)."""
+        """How much later or farther ABS on stops than ABS off (times
+        :attr:`allowance`), in units of the allowed tolerance [-]; at most 1
+        meets the requirement (inf if only ABS on failed to stop)."""
         if self.stopping_time_on is None:
             return 0.0 if self.stopping_time_off is None else math.inf
         if self.stopping_time_off is None:
             return -math.inf
-        time_tolerance = max(self.cycle_time, RELATIVE_TOLERANCE * self.stopping_time_off)
+        # a select-low ECU stops at best at its bound; an ideal brake at the ideal one:
+        # ABS on must use its bound at least as well as ABS off uses the adhesion
+        time_off = self.allowance * self.stopping_time_off
+        distance_off = self.allowance * self.stopping_distance_off
+        time_tolerance = max(self.cycle_time, RELATIVE_TOLERANCE * time_off)
         distance_tolerance = max(
-            RELATIVE_TOLERANCE * self.stopping_distance_off, self.initial_speed * self.cycle_time
+            RELATIVE_TOLERANCE * distance_off, self.initial_speed * self.cycle_time
         )
         return max(
-            (self.stopping_time_on - self.stopping_time_off) / time_tolerance,
-            (self.stopping_distance_on - self.stopping_distance_off) / distance_tolerance,
+            (self.stopping_time_on - time_off) / time_tolerance,
+            (self.stopping_distance_on - distance_off) / distance_tolerance,
         )
 
     @property
@@ -196,6 +231,8 @@ class EnvelopePoint:
             "meets_not_later": self.meets_not_later,
             "meets_utilisation": self.meets_utilisation,
             "meets_no_lock": self.meets_no_lock,
+            "select_low_allowance": self.select_low_allowance,
+            "locked_allowance": self.locked_allowance,
         }
 
 
@@ -303,10 +340,11 @@ def evaluate_point(rig: RigParameters, k_cache: dict | None = None) -> dict:
     cache = k_cache if k_cache is not None else {}
     if key not in cache:
         cache[key] = adhesion_coefficient(rig)[0]
-    return _fields(rig, on, off.metrics, cache[key])
+    return _fields(rig, on, off.metrics, cache[key], select_low_bound(rig).allowance,
+                   locked_friction_allowance(rig))  # fmt: skip
 
 
-def _fields(rig, on, off_metrics, k_peak) -> dict:
+def _fields(rig, on, off_metrics, k_peak, allowance, locked_allowance) -> dict:
     z_abs = braking_rate(on)
     epsilon = None if z_abs is None or not k_peak > 0.0 else z_abs / k_peak
     return {
@@ -321,6 +359,8 @@ def _fields(rig, on, off_metrics, k_peak) -> dict:
         "longest_lock": longest_lock(on, rig.ecu.cutout_speed),
         "cycle_time": rig.ecu.cycle_time,
         "initial_speed": rig.initial_speed,
+        "select_low_allowance": allowance,
+        "locked_allowance": locked_allowance,
     }
 
 
@@ -332,12 +372,12 @@ def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE
 
     - where the ECU stayed out (:func:`ecu_stayed_out`), the ECU-on run is the ABS-off
       run as well (no second run);
-    - an ABS-off run that locks every wheel early is simulated only until
-      :data:`LOCKED_CUT_FRACTIONS` of v0, the locked slide after it in closed form
-      (:func:`abs_off_stop`);
+    - an ABS-off run that locks every wheel is simulated only until every wheel stands
+      still, the locked slide after it in closed form (:func:`abs_off_stop`);
     - the ABS-off runs are constant-pressure runs, samples of the pressure sweep: they
       bracket the lock pressure, and the sweep bisects only between the two grid
-      pressures that bracket it, to ``pressure_tolerance`` (:data:`ENVELOPE_PRESSURE_TOLERANCE`).
+      pressures that bracket it, to ``pressure_tolerance`` (:data:`ENVELOPE_PRESSURE_TOLERANCE`),
+      each of its runs ending at its first lock (all the sweep needs of a run that locks).
     """
     from vdlab.abs_bench.rig import run_parameters
 
@@ -359,9 +399,14 @@ def evaluate_group(rigs, pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE
         samples.append(sample)
         runs.append((rig, on, off))
     k_peak = adhesion_coefficient(
-        rigs[0], samples, pressure_tolerance, guess=lock_pressure_guess(rigs[0])
-    )[0]
-    return [_fields(rig, on, off_metrics, k_peak) for rig, on, off_metrics in runs]
+        rigs[0], samples, pressure_tolerance, guess=lock_pressure_guess(rigs[0]),
+        end_at_lock=True,
+    )[0]  # fmt: skip
+    # loads, surfaces and select modes are the group's own: one bound for all its points
+    allowance = select_low_bound(rigs[0]).allowance
+    locked = locked_friction_allowance(rigs[0])
+    return [_fields(rig, on, off_metrics, k_peak, allowance, locked)
+            for rig, on, off_metrics in runs]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -401,9 +446,22 @@ class EnvelopePlan:
         return EnvelopeResult(self.x_name, self.x_values, self.y_name, self.y_values, points)
 
 
-def plan_envelope(rig: RigParameters, x: tuple, y: tuple | None = None) -> EnvelopePlan:
+def plan_envelope(
+    rig: RigParameters, x: tuple, y: tuple | None = None, preview_time_step: float | None = None
+) -> EnvelopePlan:
     """The grid of :func:`envelope` (checked against :data:`MAX_ENVELOPE_POINTS`), with
-    its points grouped by pressure sweep."""
+    its points grouped by pressure sweep.
+
+    ``preview_time_step`` [s], if given and coarser than the rig's integration step,
+    replaces it in every point (the page's preview, :data:`HEAT_MAP_TIME_STEP`) — unless
+    the rig's ECU cycle or output step is no whole multiple of it: then the rig's step
+    stays.
+    """
+    if preview_time_step is not None and preview_time_step > rig.time_step:
+        try:
+            rig = rig.replace(time_step=preview_time_step)
+        except ParameterError:
+            pass  # the cycle or output step is no multiple of the preview step
     x_name, x_values = x[0], _check_axis(*x)
     y_name, y_values = (None, ()) if y is None else (y[0], _check_axis(*y))
     if y_name is not None and y_name == x_name:
@@ -439,6 +497,7 @@ def envelope(
     y: tuple | None = None,
     progress=None,
     pressure_tolerance: float = ENVELOPE_PRESSURE_TOLERANCE,
+    preview_time_step: float | None = None,
 ) -> EnvelopeResult:
     """ABS on against ABS off over a grid of one or two inputs.
 
@@ -454,13 +513,17 @@ def envelope(
     pressure_tolerance : float
         Width [Pa] to which R13's pressure sweep brackets the lock pressure (default
         :data:`ENVELOPE_PRESSURE_TOLERANCE`).
+    preview_time_step : float, optional
+        A coarser integration step for every run [s] (:func:`plan_envelope`; default the
+        rig's own; :data:`HEAT_MAP_TIME_STEP` for a quick preview, its accuracy stated
+        there).
 
     Raises
     ------
     WorkBudgetError
         More than :data:`MAX_ENVELOPE_POINTS` points.
     """
-    plan = plan_envelope(rig, x, y)
+    plan = plan_envelope(rig, x, y, preview_time_step)
     fields: list = [None] * len(plan.rigs)
     done = 0
     for group in plan.groups:
@@ -484,7 +547,7 @@ def _apply(rig, changes):
 
 __all__ = [
     "ENVELOPE_AXES",
-    "LOCKED_CUT_FRACTIONS",
+    "HEAT_MAP_TIME_STEP",
     "EnvelopePlan",
     "EnvelopePoint",
     "EnvelopeResult",
