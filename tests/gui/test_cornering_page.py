@@ -72,9 +72,32 @@ def test_speed_unit_toggle_converts_the_field_without_a_new_run(page):
 
 
 def test_model_checkboxes_hide_one_colour_everywhere(page):
+    from vdlab.gui.style import MODEL_COLOURS
+
+    commit(page.fields["speed"], 22)  # run 1 becomes the faded run of slot 0
+    figures = page.figures
+
+    def overlay_points():  # points per overlay row (row = slot * 2 + model: linear first)
+        return [len(t) for t in figures.overlay_source.data["t"]]
+
+    def peak_colours():
+        return [figures.peak_sources[plot].data["colour"] for plot in ("first", "second")]
+
+    both = overlay_points()
+    assert both[0] > 0 and both[1] > 0 and not any(both[2:])  # only slot 0 in use
+    assert peak_colours() == [[MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]]] * 2
     page.show_model["linear"].value = False
-    assert all(not r.visible for r in page.figures.model_renderers["linear"])
-    assert all(r.visible for r in page.figures.model_renderers["nonlinear"])
+    assert all(not r.visible for r in figures.model_renderers["linear"])
+    assert all(r.visible for r in figures.model_renderers["nonlinear"])
+    # The faded runs and peaks of both models share sources: the hidden one's rows go.
+    assert overlay_points() == [0, both[1], *both[2:]]
+    assert peak_colours() == [[MODEL_COLOURS["nonlinear"]]] * 2
+    commit(page.fields["speed"], 24)  # a new faded run while hidden stays hidden
+    assert overlay_points()[2] == 0 and overlay_points()[3] > 0
+    page.show_model["linear"].value = True
+    shown = overlay_points()
+    assert shown[0] == both[0] and shown[2] > 0 and shown[3] > 0
+    assert peak_colours() == [[MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]]] * 2
 
 
 def test_every_axis_label_carries_a_unit(page):

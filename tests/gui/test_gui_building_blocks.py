@@ -139,6 +139,23 @@ def test_decimation_of_a_window_and_of_non_finite_traces():
     assert decimated_indices((np.zeros(50),), 200).size == 50  # short traces are kept
 
 
+def test_decimation_keeps_the_finite_extremes_next_to_nan_and_infinity():
+    # The extremes are searched in place when every value is finite and NaN-aware
+    # otherwise; both must pick what numpy's nanargmin/nanargmax pick.
+    trace = np.sin(np.linspace(0.0, 20.0, 20_001))
+    trace[7_000] = 1.5  # the maximum, a single sample
+    with_nan = trace.copy()
+    with_nan[12_000:] = np.nan
+    with_infinity = trace.copy()
+    with_infinity[3_000] = -np.inf
+    for values in (trace, with_nan, with_infinity):
+        indices = decimated_indices((values,), 200)
+        strided = strided_indices((values,), 200)
+        for kept in (indices, strided):
+            assert np.nanargmin(values) in kept and np.nanargmax(values) in kept
+    assert decimated_indices((np.full(1_000, np.nan),), 200).tolist() == [0, 999]  # ends only
+
+
 def test_strided_selection_keeps_every_extreme():
     trace = np.sin(np.linspace(0.0, 50.0, 100_000))
     indices = strided_indices((trace, -trace), 1000)

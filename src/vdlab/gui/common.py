@@ -172,15 +172,16 @@ class LabPage:
         self._restoring = False
         # The page makes every value it sends itself (arrays of the right type, known
         # names): Bokeh's check of each property set is skipped, a third of the server's
-        # time of a redraw.
+        # time of a redraw. The address bar's query goes in the same message as the
+        # plots: a second message made the browser handle a second patch while painting.
         with pn.io.hold(), validate(False):
             self._refresh_errors()
             if ok:
                 self._draw()
             self.server_ms = (time.perf_counter() - self._started) * 1000.0
             self._show_status()
-        if ok:
-            self._after_run()
+            if ok:
+                self._after_run()
         if self._rerun:
             self._rerun = False
             self.start_run()

@@ -35,8 +35,9 @@ OVERLAY_LEGEND_HEIGHT = 62
 """Height of the faded runs' list [px], fixed so that a new label never re-lays out the page."""
 TIME_HEIGHT = 270
 _EMPTY_RUN = ("t", "a", "b")
-_EMPTY_OVERLAY = ("t", "a", "b", "X", "Y")
-_PEAK_KEYS = ("t", "v", "text", "dx", "dy", "align")
+_OVERLAY_COLUMNS = ("t", "a", "b", "X", "Y")
+_PEAK_KEYS = ("t", "v", "text", "dx", "dy", "align", "colour")
+_NO_POINTS = np.zeros(0, np.float32)
 
 
 def _empty(keys) -> dict:
@@ -55,16 +56,24 @@ class CorneringFigures:
         self.outline_sources = {
             m: ColumnDataSource({"xs": [], "ys": []}, name=f"outline-{m}") for m in MODELS
         }
+        # One source (and one glyph renderer per plot) for both models' peaks, and one
+        # for every faded run: BokehJS re-positions and re-styles each renderer on every
+        # paint, which cost more than drawing their few points (see docs/gui.md).
         self.peak_sources = {
-            (plot, m): ColumnDataSource({key: [] for key in _PEAK_KEYS}, name=f"peak-{plot}-{m}")
+            plot: ColumnDataSource({key: [] for key in _PEAK_KEYS}, name=f"peak-{plot}")
             for plot in ("first", "second")
-            for m in MODELS
         }
-        self.overlay_sources = [
-            {m: ColumnDataSource(_empty(_EMPTY_OVERLAY), name=f"overlay-{slot}-{m}")
-             for m in MODELS}
-            for slot in range(overlay_limit)
-        ]  # fmt: skip
+        self._peak_rows: dict = {}
+        rows = [(slot, model) for slot in range(overlay_limit) for model in MODELS]
+        self.overlay_source = ColumnDataSource(
+            {**{key: [_NO_POINTS] * len(rows) for key in _OVERLAY_COLUMNS},
+             "colour": [faded(MODEL_COLOURS[m], OVERLAY_STRENGTH) for _, m in rows],
+             "dash": [OVERLAY_DASHES[slot % 3] for slot, _ in rows]},
+            name="overlays",
+        )  # fmt: skip
+        self._overlay_rows: list[dict | None] = [None] * len(rows)
+        """Each row's arrays (row = slot * 2 + model index), None for an unused slot."""
+        self._shown = {m: True for m in MODELS}
         first_spec, second_spec = OUTPUTS[first], OUTPUTS[second]
         self.fig_first = new_figure(
             first_spec.label, axis_label(TIME_OUTPUT), axis_label(first_spec), height=TIME_HEIGHT
@@ -86,7 +95,7 @@ class CorneringFigures:
         self.fig_path.y_range.flipped = True
         self.model_renderers: dict[str, list] = {m: [] for m in MODELS}
         self._visible: dict[str, bool] = {}
-        self.overlay_renderers = [{m: [] for m in MODELS} for _ in range(overlay_limit)]
+        self.overlay_renderers: list = []
         self._build_lines()
         self._build_readouts()
 
@@ -103,15 +112,10 @@ class CorneringFigures:
             (self.fig_path, "X", "Y", self.path_sources),
         )
         for fig, x, y, sources in plots:
-            for slot in range(self.overlay_limit):
-                for model in MODELS:
-                    line = fig.line(
-                        x, y, source=self.overlay_sources[slot][model],
-                        color=faded(MODEL_COLOURS[model], OVERLAY_STRENGTH), line_width=2.5,
-                        line_dash=OVERLAY_DASHES[slot % 3], visible=False,
-                    )  # fmt: skip
-                    self._visible[line.id] = False
-                    self.overlay_renderers[slot][model].append(line)
+            self.overlay_renderers.append(fig.multi_line(
+                x, y, source=self.overlay_source, line_color="colour", line_dash="dash",
+                line_width=2.5,
+            ))  # fmt: skip
             for model in MODELS:
                 line = fig.line(
                     x, y, source=sources[model], color=MODEL_COLOURS[model],
@@ -148,16 +152,12 @@ class CorneringFigures:
             hover = HoverTool(renderers=lines, mode="vline", name=f"hover-{name}",
                               tooltips=[("t", "@t{0.000} s"), ("value", f"@{column}{{0.0000}}")])  # fmt: skip
             fig.add_tools(hover)
-            for model in MODELS:
-                source = self.peak_sources[(name, model)]
-                marker = fig.scatter("t", "v", source=source, size=9, marker="circle",
-                                     fill_color="white", line_color=MODEL_COLOURS[model],
-                                     line_width=2.5)  # fmt: skip
-                label = fig.text("t", "v", text="text", source=source, text_font_size="12px",
-                                 text_color=MODEL_COLOURS[model], x_offset="dx",
-                                 y_offset="dy", text_align="align",
-                                 text_baseline="middle")  # fmt: skip
-                self.model_renderers[model].extend([marker, label])
+            source = self.peak_sources[name]
+            fig.scatter("t", "v", source=source, size=9, marker="circle", fill_color="white",
+                        line_color="colour", line_width=2.5)  # fmt: skip
+            fig.text("t", "v", text="text", source=source, text_font_size="12px",
+                     text_color="colour", x_offset="dx", y_offset="dy", text_align="align",
+                     text_baseline="middle")  # fmt: skip
         path_lines = [r for m in MODELS for r in self.model_renderers[m]
                       if r in self.fig_path.renderers and hasattr(r.glyph, "line_width")
                       and not hasattr(r.glyph, "fill_alpha")]  # fmt: skip
@@ -215,7 +215,7 @@ class CorneringFigures:
             unit = OUTPUTS[output].unit
             for index, model in enumerate(MODELS):
                 found = state.peak(model, output)
-                data = {key: [] for key in _PEAK_KEYS}
+                row = None
                 if found is not None:
                     time, value, end = *found, state.end_time()
                     # The values go inside the plot: below a positive peak, above a
@@ -223,14 +223,23 @@ class CorneringFigures:
                     # the same place stack; left of a peak in the run's second half.
                     step = 14 * (index + 1)
                     right_half = end is not None and time > 0.5 * end
-                    data = {"t": [time], "v": [value],
-                            "text": [f"{format_number(value)} {unit} at {time:.3g} s"],
-                            "dx": [-8 if right_half else 8], "dy": [step if value >= 0 else -step],
-                            "align": ["right" if right_half else "left"]}  # fmt: skip
-                self.peak_sources[(name, model)].data = data
+                    row = {"t": time, "v": value,
+                           "text": f"{format_number(value)} {unit} at {time:.3g} s",
+                           "dx": -8 if right_half else 8, "dy": step if value >= 0 else -step,
+                           "align": "right" if right_half else "left",
+                           "colour": MODEL_COLOURS[model]}  # fmt: skip
+                self._peak_rows[(name, model)] = row
+        self._send_peaks()
+
+    def _send_peaks(self) -> None:
+        for name, source in self.peak_sources.items():
+            rows = [self._peak_rows.get((name, model)) for model in MODELS
+                    if self._shown[model]]  # fmt: skip
+            rows = [row for row in rows if row is not None]
+            source.data = {key: [row[key] for row in rows] for key in _PEAK_KEYS}
 
     def draw_overlays(self, state, slots: dict, first: str, second: str, force: bool) -> dict:
-        """Show the session's overlays; only a newly kept run's slot gets new data.
+        """Show the session's overlays; only a newly kept run's rows get new data.
 
         ``slots`` maps an overlay's run number to its slot (kept between calls, so one run
         sends one slot's data and keeps its line dash); returns the updated mapping.
@@ -238,34 +247,68 @@ class CorneringFigures:
         """
         overlays = state.overlays
         alive = {overlay.number for overlay in overlays}
+        freed = [slot for number, slot in slots.items() if number not in alive]
         slots = {number: slot for number, slot in slots.items() if number in alive}
         free = [slot for slot in range(self.overlay_limit) if slot not in slots.values()]
+        changed = set()
+        for slot in freed:
+            for index in range(len(MODELS)):
+                self._overlay_rows[slot * len(MODELS) + index] = None
+                changed.add(slot * len(MODELS) + index)
         for overlay in overlays:
             fresh = overlay.number not in slots
             if fresh:
                 slots[overlay.number] = free.pop(0)
             if fresh or force:
                 slot = slots[overlay.number]
-                for model in MODELS:
+                for index, model in enumerate(MODELS):
                     columns = overlay.columns.get(model)
-                    data = _empty(_EMPTY_OVERLAY)
-                    if columns is not None:
-                        data = _overlay_data(columns, first, second)
-                    self.overlay_sources[slot][model].data = data
+                    row = slot * len(MODELS) + index
+                    self._overlay_rows[row] = (
+                        None if columns is None else _overlay_data(columns, first, second)
+                    )
+                    changed.add(row)
+        self._send_overlays(None if force else changed)
         return slots
 
-    def apply_visibility(self, shown: dict, used_slots) -> None:
-        """Show each model's renderers per its checkbox, and the used overlay slots.
+    def _send_overlays(self, rows=None) -> None:
+        """Send the overlay rows ``rows`` as a patch (None: the whole source), each empty
+        if unused or its model is hidden."""
+
+        def shown(row):
+            data = self._overlay_rows[row]
+            if data is None or not self._shown[MODELS[row % len(MODELS)]]:
+                return dict.fromkeys(_OVERLAY_COLUMNS, _NO_POINTS)
+            return data
+
+        if rows is None:
+            everything = [shown(row) for row in range(len(self._overlay_rows))]
+            self.overlay_source.data = {
+                **{key: [data[key] for data in everything] for key in _OVERLAY_COLUMNS},
+                "colour": self.overlay_source.data["colour"],
+                "dash": self.overlay_source.data["dash"],
+            }
+        elif rows:
+            patches = {key: [] for key in _OVERLAY_COLUMNS}
+            for row in sorted(rows):
+                data = shown(row)
+                for key in _OVERLAY_COLUMNS:
+                    patches[key].append((row, data[key]))
+            self.overlay_source.patch(patches)
+
+    def apply_visibility(self, shown: dict) -> None:
+        """Show each model's lines and outlines per its checkbox; its peaks and faded runs
+        are left out of their shared sources.
 
         Only what changes is sent (the state is kept here: reading a Bokeh property back
         costs as much as setting it).
         """
-        used = set(used_slots)
         for model in MODELS:
             self._set_visible(self.model_renderers[model], shown[model])
-            for slot in range(self.overlay_limit):
-                self._set_visible(self.overlay_renderers[slot][model],
-                                  shown[model] and slot in used)  # fmt: skip
+        if dict(shown) != self._shown:
+            self._shown = dict(shown)
+            self._send_overlays()
+            self._send_peaks()
 
     def _set_visible(self, renderers, visible: bool) -> None:
         for renderer in renderers:

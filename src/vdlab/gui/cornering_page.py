@@ -395,7 +395,7 @@ class CorneringPage(LabPage):
 
     def _apply_visibility(self) -> None:
         shown = {model: box.value for model, box in self.show_model.items()}
-        self.figures.apply_visibility(shown, self._slot_of.values())
+        self.figures.apply_visibility(shown)
 
     def _run_number(self) -> int:
         return self.state.run_number

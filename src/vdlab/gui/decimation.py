@@ -62,16 +62,14 @@ def decimated_indices(traces, points: int, start: int = 0, stop: int | None = No
     picked = [np.array([start, stop - 1], dtype=np.int64)]
     for trace in traces:
         window = np.ascontiguousarray(trace[start:stop])
-        finite = np.isfinite(window)
-        if finite.all():
-            indices = _MINMAX_LTTB.downsample(window, n_out=n_out)
-        elif finite.any():
-            indices = _NAN_MINMAX_LTTB.downsample(window, n_out=n_out)
-        else:
+        found = _extremes(window)
+        if found is None:
             continue
+        sampler = _MINMAX_LTTB if found[2] else _NAN_MINMAX_LTTB
+        indices = sampler.downsample(window, n_out=n_out)
         # LTTB picks one point per bucket among the buckets' extremes, which can pass over
         # the window's own maximum or minimum: those are always kept.
-        extremes = [np.nanargmin(window), np.nanargmax(window)]
+        extremes = found[:2]
         picked.append(np.asarray(indices, dtype=np.int64) + start)
         picked.append(np.asarray(extremes, dtype=np.int64) + start)
     return np.unique(np.concatenate(picked))
@@ -100,7 +98,25 @@ def strided_indices(traces, points: int):
     stride = -(-size // points)
     picked = [np.arange(0, size, stride, dtype=np.int64), np.array([size - 1], dtype=np.int64)]
     for trace in traces:
-        finite = np.isfinite(trace)
-        if finite.any():
-            picked.append(np.array([np.nanargmin(trace), np.nanargmax(trace)], dtype=np.int64))
+        found = _extremes(trace)
+        if found is not None:
+            picked.append(np.array(found[:2], dtype=np.int64))
     return np.unique(np.concatenate(picked))
+
+
+def _extremes(values):
+    """``(index of the minimum, index of the maximum, all finite)`` of ``values``, NaN
+    ignored; None if no value is finite.
+
+    ``nanargmin`` copies the array to replace its NaN, which was half of the decimation's
+    time for a 1e6-sample run; a trace without NaN (the usual case) is searched in place.
+    """
+    low, high = int(np.argmin(values)), int(np.argmax(values))
+    if np.isfinite(values[low]) and np.isfinite(values[high]):
+        # argmin/argmax point at a NaN if there is one, at an infinity if there is one:
+        # both finite means every value is.
+        return low, high, True
+    finite = np.isfinite(values)
+    if not finite.any():
+        return None
+    return int(np.nanargmin(values)), int(np.nanargmax(values)), False
