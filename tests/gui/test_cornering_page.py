@@ -83,21 +83,27 @@ def test_model_checkboxes_hide_one_colour_everywhere(page):
     def peak_colours():
         return [figures.peak_sources[plot].data["colour"] for plot in ("first", "second")]
 
+    def outline_colours():
+        return set(figures.outline_source.data["colour"])
+
     both = overlay_points()
     assert both[0] > 0 and both[1] > 0 and not any(both[2:])  # only slot 0 in use
     assert peak_colours() == [[MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]]] * 2
     page.show_model["linear"].value = False
     assert all(not r.visible for r in figures.model_renderers["linear"])
     assert all(r.visible for r in figures.model_renderers["nonlinear"])
-    # The faded runs and peaks of both models share sources: the hidden one's rows go.
+    # The outlines, faded runs and peaks of both models share sources: the hidden
+    # model's rows go.
     assert overlay_points() == [0, both[1], *both[2:]]
     assert peak_colours() == [[MODEL_COLOURS["nonlinear"]]] * 2
+    assert outline_colours() == {MODEL_COLOURS["nonlinear"]}
     commit(page.fields["speed"], 24)  # a new faded run while hidden stays hidden
     assert overlay_points()[2] == 0 and overlay_points()[3] > 0
     page.show_model["linear"].value = True
     shown = overlay_points()
     assert shown[0] == both[0] and shown[2] > 0 and shown[3] > 0
     assert peak_colours() == [[MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]]] * 2
+    assert outline_colours() == {MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]}
 
 
 def test_every_axis_label_carries_a_unit(page):

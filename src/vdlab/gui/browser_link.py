@@ -27,6 +27,10 @@ from vdlab.gui.store import COOKIE_NAME, KEEP_DAYS
 
 RECONNECT_POLL_MS = 1500
 """How often a page that lost its server asks whether it is back [ms]."""
+QUERY_DELAY_MS = 250
+"""The address bar is written this long after the last run's query [ms]: Chromium's
+``history.replaceState`` took 10-17 ms of the page's main thread, which in the run's own
+message delayed painting its plots."""
 
 
 class BrowserLink(JSComponent):
@@ -78,15 +82,20 @@ class BrowserLink(JSComponent):
             "SameSite=Strict";
         }}
       }};
-      const set_query = () => {{
+      const write_query = () => {{
         const search = model.query ? "?" + model.query : "";
         if (window.location.search !== search) {{
           const url = window.location.pathname + search + window.location.hash;
           window.history.replaceState(window.history.state, "", url);
         }}
       }};
+      let pending = null;
+      const set_query = () => {{
+        clearTimeout(pending);
+        pending = setTimeout(write_query, {QUERY_DELAY_MS});
+      }};
       set_cookie();
-      if (model.query) {{ set_query(); }}
+      if (model.query) {{ write_query(); }}
       model.on("browser_id", set_cookie);
       model.on("query", set_query);
       let lost = false;

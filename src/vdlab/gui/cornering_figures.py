@@ -53,12 +53,12 @@ class CorneringFigures:
         self.path_sources = {
             m: ColumnDataSource(_empty(("X", "Y")), name=f"path-{m}") for m in MODELS
         }
-        self.outline_sources = {
-            m: ColumnDataSource({"xs": [], "ys": []}, name=f"outline-{m}") for m in MODELS
-        }
-        # One source (and one glyph renderer per plot) for both models' peaks, and one
-        # for every faded run: BokehJS re-positions and re-styles each renderer on every
-        # paint, which cost more than drawing their few points (see docs/gui.md).
+        # One source (and one glyph renderer per plot) for both models' outlines, one for
+        # their peaks and one for every faded run: BokehJS re-styles every glyph renderer
+        # whose data change and rewrites its position style sheet on every paint, which
+        # cost more than drawing their few points (see docs/gui.md).
+        self.outline_source = ColumnDataSource({"xs": [], "ys": [], "colour": []}, name="outlines")
+        self._outline_rows: dict = {m: {"xs": [], "ys": []} for m in MODELS}
         self.peak_sources = {
             plot: ColumnDataSource({key: [] for key in _PEAK_KEYS}, name=f"peak-{plot}")
             for plot in ("first", "second")
@@ -124,13 +124,8 @@ class CorneringFigures:
                 )  # fmt: skip
                 self.model_renderers[model].append(line)
             if fig is self.fig_path:
-                for model in MODELS:
-                    patch = fig.patches(
-                        "xs", "ys", source=self.outline_sources[model],
-                        fill_color=MODEL_COLOURS[model], fill_alpha=0.25,
-                        line_color=MODEL_COLOURS[model], line_width=1.5,
-                    )  # fmt: skip
-                    self.model_renderers[model].append(patch)
+                fig.patches("xs", "ys", source=self.outline_source, fill_color="colour",
+                            fill_alpha=0.25, line_color="colour", line_width=1.5)  # fmt: skip
             # No Bokeh legend: one static HTML legend serves every plot
             # (:func:`model_legend_html`) and the faded runs are listed in HTML under the
             # trajectory (:func:`overlay_legend_html`). A Bokeh legend re-creates its items'
@@ -199,8 +194,20 @@ class CorneringFigures:
             else:
                 self.sources[model].data = state.plot_series(model, first, second, pixels=pixels)
                 self.path_sources[model].data = state.path_series(model, pixels=pixels)
-            self.outline_sources[model].data = state.vehicle_outlines(model)
+            self._outline_rows[model] = state.vehicle_outlines(model)
+        self._send_outlines()
         self.draw_peaks(state, first, second)
+
+    def _send_outlines(self) -> None:
+        # Plain lists: a few corners each, which as arrays were one websocket frame apiece.
+        data = {"xs": [], "ys": [], "colour": []}
+        for model in MODELS:
+            if self._shown[model]:
+                rows = self._outline_rows[model]
+                data["xs"] += [np.asarray(x, dtype=float).tolist() for x in rows["xs"]]
+                data["ys"] += [np.asarray(y, dtype=float).tolist() for y in rows["ys"]]
+                data["colour"] += [MODEL_COLOURS[model]] * len(rows["xs"])
+        self.outline_source.data = data
 
     def draw_window(self, state, first: str, second: str, window, pixels=None) -> None:
         """Re-decimate the time plots for the window ``(low, high)`` [s] a zoom shows."""
@@ -297,7 +304,7 @@ class CorneringFigures:
             self.overlay_source.patch(patches)
 
     def apply_visibility(self, shown: dict) -> None:
-        """Show each model's lines and outlines per its checkbox; its peaks and faded runs
+        """Show each model's lines per its checkbox; its outlines, peaks and faded runs
         are left out of their shared sources.
 
         Only what changes is sent (the state is kept here: reading a Bokeh property back
@@ -308,6 +315,7 @@ class CorneringFigures:
         if dict(shown) != self._shown:
             self._shown = dict(shown)
             self._send_overlays()
+            self._send_outlines()
             self._send_peaks()
 
     def _set_visible(self, renderers, visible: bool) -> None:
