@@ -76,6 +76,23 @@ def test_feedback_equals_the_cli_and_the_page_stays_offline(gui_server, new_page
     assert requests and not foreign
 
 
+def test_bokeh_keeps_a_style_sheet_whose_text_is_unchanged(gui_server, new_page):
+    # BokehJS rewrites every renderer's position sheet on each paint; the page's fix
+    # (browser_link.KEEP_UNCHANGED_STYLE_SHEETS) skips a rewrite with the same text, so
+    # the sheet's text node stays the same object, and still writes a changed text.
+    page, _ = new_page(gui_server.page_url("cornering"))
+    wait_for_run(page, 1)
+    kept, changed = page.evaluate("""() => {
+        const sheet = new (Bokeh.require("core/dom").InlineStyleSheet)(":host { left: 1px; }");
+        const node = sheet.el.firstChild;
+        sheet.replace(":host { left: 1px; }");
+        const kept = sheet.el.firstChild === node;
+        sheet.replace(":host { left: 2px; }");
+        return [kept, sheet.css === ":host { left: 2px; }"];
+    }""")
+    assert kept and changed
+
+
 def test_bad_text_shows_its_message_and_the_page_keeps_working(gui_server, new_page):
     page, _ = new_page(gui_server.page_url("cornering"))
     wait_for_run(page, 1)

@@ -9,6 +9,8 @@ bar, and what happens when the connection to the server is lost.
   (``?speed=25&steer_deg=2``) with ``history.replaceState``, so the address always
   reproduces the experiment (copy it to a classmate, an instructor or a bug report) and
   the browser's Back button is not filled with every run;
+- it keeps BokehJS from rewriting a style sheet with the text it already has
+  (:data:`KEEP_UNCHANGED_STYLE_SHEETS`);
 - when the websocket closes (a server restart, a dropped network) it shows a banner
   across the top of the page and polls the server; as soon as the server answers it
   reloads the page, which brings the saved session back. Bokeh's own reconnection to the
@@ -33,6 +35,28 @@ QUERY_DELAY_MS = 250
 message delayed painting its plots."""
 
 
+KEEP_UNCHANGED_STYLE_SHEETS = """
+(() => {
+  const dom = window.Bokeh?.require?.("core/dom");
+  const proto = dom?.InlineStyleSheet?.prototype;
+  if (proto === undefined || typeof proto._update !== "function" || proto._vdlab_kept) {
+    return;
+  }
+  const update = proto._update;
+  proto._update = function (css) {
+    if (this.el.textContent !== css) { update.call(this, css); }
+  };
+  proto._vdlab_kept = true;
+})();
+"""
+"""Browser code run once per page: BokehJS (3.9) rewrites the position style sheet of
+every renderer of a figure on each of its paints, mostly with unchanged text; Chromium then
+re-parses each sheet and recalculates the styles of its shadow root before the next
+frame. With about 60 renderers on the cornering page that was 22 style recalculations per
+run and a third of the browser's time of a redraw (docs/gui.md); a sheet whose text does
+change is still written."""
+
+
 class BrowserLink(JSComponent):
     """Invisible: the session cookie, the address bar's query and the connection banner.
 
@@ -49,6 +73,7 @@ class BrowserLink(JSComponent):
     keep_days = param.Number(default=KEEP_DAYS)
 
     _esm = f"""
+    {KEEP_UNCHANGED_STYLE_SHEETS}
     const COOKIE = "{COOKIE_NAME}";
     function banner() {{
       let el = document.querySelector(".vdlab-connection-banner");
