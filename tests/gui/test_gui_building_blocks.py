@@ -8,7 +8,13 @@ import numpy as np
 import pytest
 
 from vdlab.errors import InputFileError, ParameterError
-from vdlab.gui.decimation import decimated_indices, strided_indices, target_points, window_of
+from vdlab.gui.decimation import (
+    bucket_extremes,
+    decimated_indices,
+    strided_indices,
+    target_points,
+    window_of,
+)
 from vdlab.gui.fields import FieldSpec, number_text, upload_text
 from vdlab.gui.history import RunHistory, describe_changes, history_table_html
 from vdlab.gui.store import (
@@ -154,6 +160,27 @@ def test_decimation_keeps_the_finite_extremes_next_to_nan_and_infinity():
         for kept in (indices, strided):
             assert np.nanargmin(values) in kept and np.nanargmax(values) in kept
     assert decimated_indices((np.full(1_000, np.nan),), 200).tolist() == [0, 999]  # ends only
+
+
+def test_bucket_extremes_keep_each_bucket_s_minimum_and_maximum():
+    trace = np.sin(np.linspace(0.0, 50.0, 100_001))
+    trace[31_234] = 3.0  # single-sample spikes, the run's extremes
+    other = np.cos(np.linspace(0.0, 50.0, 100_001))
+    other[77_777] = -4.0
+    indices = bucket_extremes((trace, other), 400)
+    assert indices[0] == 0 and indices[-1] == 100_000
+    assert 31_234 in indices and 77_777 in indices
+    assert indices.size <= 2 * 400 + 2  # the budget per trace, and the ends
+    # each of the 200 equal buckets keeps its own extremes: the drawn envelope is exact
+    buckets = np.array_split(np.arange(100_001), 200)
+    for bucket in buckets[::37]:
+        assert bucket[np.argmax(trace[bucket])] in indices
+        assert bucket[np.argmin(other[bucket])] in indices
+    diverged = trace.copy()
+    diverged[60_000:] = np.nan  # a diverged run's gap is kept as NaN points
+    kept = diverged[bucket_extremes((diverged,), 400)]
+    assert np.isnan(kept).any() and np.nanmax(kept) == 3.0
+    assert bucket_extremes((np.zeros(50),), 400).size == 50  # short traces are kept
 
 
 def test_strided_selection_keeps_every_extreme():

@@ -2,8 +2,8 @@
 
 Each function takes a :class:`RunInputs` (validated SI inputs, picklable) and returns
 plain data: the feedback exactly as ``vdlab cornering --json`` prints it, and the output
-columns as float32 for drawing — every sample up to :data:`FULL_RESOLUTION_SAMPLES`, a
-MinMaxLTTB selection beyond (a zoom then asks for its window, :func:`window_columns`).
+columns as float32 for drawing — every sample up to :data:`FULL_RESOLUTION_SAMPLES`, each
+bucket's extremes beyond (a zoom then asks for its window, :func:`window_columns`).
 The CSV export re-runs the same inputs and writes every sample in float64, exactly as the
 CLI does. No Panel import: the state and the tests call these directly too.
 """
@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vdlab import cornering as core
-from vdlab.gui.decimation import decimated_indices, strided_indices, window_of
+from vdlab.gui.decimation import bucket_extremes, decimated_indices, strided_indices, window_of
 
 FULL_RESOLUTION_SAMPLES = 200_001
 """Runs up to this many samples come back whole (float32: about 10 MB for both models at
@@ -133,7 +133,7 @@ def run(inputs: RunInputs, view: PlotView | None = None) -> CorneringOutcome:
             columns[model] = _float32_columns(result)
         else:
             picks = [result.columns[name] for name in PLOT_COLUMNS if name != "time"]
-            columns[model] = _float32_columns(result, decimated_indices(picks, OVERVIEW_POINTS))
+            columns[model] = _float32_columns(result, bucket_extremes(picks, OVERVIEW_POINTS))
         kept = [values for name, values in columns[model].items() if name != "time"]
         overlay_indices[model] = strided_indices(kept, OVERLAY_POINTS).astype(np.int32)
         if view is not None:
