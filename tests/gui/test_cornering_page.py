@@ -72,6 +72,8 @@ def test_speed_unit_toggle_converts_the_field_without_a_new_run(page):
 
 
 def test_model_checkboxes_hide_one_colour_everywhere(page):
+    from vdlab.gui.cornering_fields import format_number
+    from vdlab.gui.cornering_figures import MODELS
     from vdlab.gui.style import MODEL_COLOURS
 
     commit(page.fields["speed"], 22)  # run 1 becomes the faded run of slot 0
@@ -86,9 +88,17 @@ def test_model_checkboxes_hide_one_colour_everywhere(page):
     def outline_colours():
         return set(figures.outline_source.data["colour"])
 
+    def labelled():  # the peaks whose value is written next to the marker
+        return {key for key, label in figures.peak_labels.items() if label.visible}
+
     both = overlay_points()
     assert both[0] > 0 and both[1] > 0 and not any(both[2:])  # only slot 0 in use
     assert peak_colours() == [[MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]]] * 2
+    assert labelled() == {(plot, m) for plot in ("first", "second") for m in MODELS}
+    time, value = page.state.peak("nonlinear", page.first_output.value)
+    label = figures.peak_labels[("first", "nonlinear")]
+    assert (label.x, label.y) == (time, value)
+    assert label.text.startswith(format_number(value)) and label.text.endswith(f"at {time:.3g} s")
     page.show_model["linear"].value = False
     assert all(not r.visible for r in figures.model_renderers["linear"])
     assert all(r.visible for r in figures.model_renderers["nonlinear"])
@@ -97,6 +107,7 @@ def test_model_checkboxes_hide_one_colour_everywhere(page):
     assert overlay_points() == [0, both[1], *both[2:]]
     assert peak_colours() == [[MODEL_COLOURS["nonlinear"]]] * 2
     assert outline_colours() == {MODEL_COLOURS["nonlinear"]}
+    assert labelled() == {("first", "nonlinear"), ("second", "nonlinear")}
     commit(page.fields["speed"], 24)  # a new faded run while hidden stays hidden
     assert overlay_points()[2] == 0 and overlay_points()[3] > 0
     page.show_model["linear"].value = True
@@ -104,6 +115,7 @@ def test_model_checkboxes_hide_one_colour_everywhere(page):
     assert shown[0] == both[0] and shown[2] > 0 and shown[3] > 0
     assert peak_colours() == [[MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]]] * 2
     assert outline_colours() == {MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]}
+    assert len(labelled()) == 4
 
 
 def test_every_axis_label_carries_a_unit(page):

@@ -12,7 +12,7 @@ from __future__ import annotations
 import html
 
 import numpy as np
-from bokeh.models import ColumnDataSource, CrosshairTool, HoverTool, Span
+from bokeh.models import ColumnDataSource, CrosshairTool, HoverTool, Label, Span
 
 from vdlab.gui.cornering_fields import OUTPUTS, TIME_OUTPUT, axis_label, format_number
 from vdlab.gui.style import (
@@ -36,7 +36,7 @@ OVERLAY_LEGEND_HEIGHT = 62
 TIME_HEIGHT = 270
 _EMPTY_RUN = ("t", "a", "b")
 _OVERLAY_COLUMNS = ("t", "a", "b", "X", "Y")
-_PEAK_KEYS = ("t", "v", "text", "dx", "dy", "align", "colour")
+_PEAK_KEYS = ("t", "v", "colour")
 _NO_POINTS = np.zeros(0, np.float32)
 
 
@@ -64,6 +64,8 @@ class CorneringFigures:
             for plot in ("first", "second")
         }
         self._peak_rows: dict = {}
+        self.peak_labels: dict = {}
+        """``(plot, model)`` → the Label with the value of the model's peak."""
         rows = [(slot, model) for slot in range(overlay_limit) for model in MODELS]
         self.overlay_source = ColumnDataSource(
             {**{key: [_NO_POINTS] * len(rows) for key in _OVERLAY_COLUMNS},
@@ -150,9 +152,16 @@ class CorneringFigures:
             source = self.peak_sources[name]
             fig.scatter("t", "v", source=source, size=9, marker="circle", fill_color="white",
                         line_color="colour", line_width=2.5)  # fmt: skip
-            fig.text("t", "v", text="text", source=source, text_font_size="12px",
-                     text_color="colour", x_offset="dx", y_offset="dy", text_align="align",
-                     text_baseline="middle")  # fmt: skip
+            # The values are Label annotations, not a text glyph: BokehJS lays out a text
+            # glyph's labels again in each of its five glyph views (the selected, muted,
+            # ... variants) on every data change, 20 ms of the browser's CPU per run for
+            # the four labels (docs/gui.md).
+            for model in MODELS:
+                label = Label(x=0.0, y=0.0, text="", visible=False, text_font_size="12px",
+                              text_color=MODEL_COLOURS[model], text_baseline="middle",
+                              name=f"peak-label-{name}-{model}")  # fmt: skip
+                fig.add_layout(label)
+                self.peak_labels[(name, model)] = label
         path_lines = [r for m in MODELS for r in self.model_renderers[m]
                       if r in self.fig_path.renderers and hasattr(r.glyph, "line_width")
                       and not hasattr(r.glyph, "fill_alpha")]  # fmt: skip
@@ -244,6 +253,15 @@ class CorneringFigures:
                     if self._shown[model]]  # fmt: skip
             rows = [row for row in rows if row is not None]
             source.data = {key: [row[key] for row in rows] for key in _PEAK_KEYS}
+            for model in MODELS:
+                label, row = self.peak_labels[(name, model)], self._peak_rows.get((name, model))
+                if row is None or not self._shown[model]:
+                    label.visible = False
+                    continue
+                # Bokeh sends only the properties whose value changed; a Label's y offset
+                # points up, ``dy`` [px] down.
+                label.update(x=row["t"], y=row["v"], text=row["text"], x_offset=row["dx"],
+                             y_offset=-row["dy"], text_align=row["align"], visible=True)  # fmt: skip
 
     def draw_overlays(self, state, slots: dict, first: str, second: str, force: bool) -> dict:
         """Show the session's overlays; only a newly kept run's rows get new data.
