@@ -93,6 +93,38 @@ def test_bokeh_keeps_a_style_sheet_whose_text_is_unchanged(gui_server, new_page)
     assert kept and changed
 
 
+def test_a_pan_redecimates_the_window_shown(gui_server, new_page, bokeh_data):
+    # The plots' ranges are not synced back to the server (cornering_figures); a pan
+    # still reaches it as a RangesUpdate event and the time plots are re-decimated from
+    # the full data for the window shown.
+    page, _ = new_page(gui_server.page_url("cornering"))
+    wait_for_run(page, 1)
+    left, top, width, height = page.evaluate("""() => {
+        const figure = Bokeh.documents[0].get_model_by_name("plot-first");
+        const view = Object.values(Bokeh.index)[0].owner.find_one(figure);
+        const page_box = view.el.getBoundingClientRect(), frame = view.frame.bbox;
+        return [page_box.left + frame.left, page_box.top + frame.top, frame.width,
+                frame.height];
+    }""")
+    page.mouse.move(left + 0.5 * width, top + 0.5 * height)
+    page.mouse.down()
+    page.mouse.move(left + 0.3 * width, top + 0.5 * height, steps=5)
+    page.mouse.up()
+    low, high = page.evaluate("""() => {
+        const range = Bokeh.documents[0].get_model_by_name("plot-first").x_range;
+        return [range.start, range.end];
+    }""")
+    assert low > 1.0  # panned by a fifth of the 11 s shown
+    expected = low - 0.05 * (high - low)  # the window's margin (decimation.window_of)
+    page.wait_for_function(
+        "(first) => Bokeh.documents[0].get_model_by_name('run-nonlinear').data.t[0] > first",
+        arg=expected - 0.5,
+    )
+    time = bokeh_data(page, "run-nonlinear", "t")
+    # the sample before the margin's edge is kept too: two samples of 1 ms
+    assert time[0] == pytest.approx(expected, abs=0.0021) and time[-1] == pytest.approx(10.0)
+
+
 def test_bad_text_shows_its_message_and_the_page_keeps_working(gui_server, new_page):
     page, _ = new_page(gui_server.page_url("cornering"))
     wait_for_run(page, 1)

@@ -80,6 +80,7 @@ class CorneringFigures:
         self.fig_first = new_figure(
             first_spec.label, axis_label(TIME_OUTPUT), axis_label(first_spec), height=TIME_HEIGHT
         )
+        self.fig_first.name = "plot-first"
         self.fig_second = new_figure(
             second_spec.label, axis_label(TIME_OUTPUT), axis_label(second_spec),
             height=TIME_HEIGHT, x_range=self.fig_first.x_range,
@@ -136,6 +137,10 @@ class CorneringFigures:
             for range_ in (fig.x_range, fig.y_range):
                 if hasattr(range_, "only_visible"):
                     range_.only_visible = True
+                # The browser's autoscaled bounds stay in the browser: sent back, they were
+                # a message per range and run (10 ms of the browser's time) that the server
+                # never reads; a zoom reaches the server as a RangesUpdate event.
+                range_.syncable = False
 
     def _build_readouts(self) -> None:
         # One vertical line follows the mouse across both time plots (they share the time
