@@ -19,7 +19,8 @@ What it prints:
    reference), with the server's part (the run in a worker) stated separately.
 3. With ``--trace``: a Chromium performance trace of ten changes of each page, the
    renderer's main-thread time per change by kind (script, style and layout, paint,
-   compositing), and the browser's work on other threads (raster, GPU process).
+   compositing), its busy and CPU time and style recalculations per change, and the
+   browser's work on other threads (raster, GPU process).
 4. Server memory: the server process and its workers once listening, with ``--sessions``
    open sessions, and after they are closed (the server drops a closed session after
    15 s).
@@ -208,10 +209,20 @@ def trace_summary(browser, url: str, changes: int = 10) -> dict:
     summary = {kind: sum(self_time[name] for name in names) / 1000.0 / changes
                for kind, names in _KINDS.items()}  # fmt: skip
     busy: collections.Counter = collections.Counter()
+    cpu = 0
     for event in events:
         if event.get("ph") == "X" and event.get("name") == "ThreadControllerImpl::RunTask":
-            busy[threads.get((event["pid"], event["tid"]), "?")] += event["dur"]
+            thread = threads.get((event["pid"], event["tid"]), "?")
+            busy[thread] += event["dur"]
+            if thread == "CrRendererMain":
+                cpu += event.get("tdur", 0)
     summary["main thread busy"] = busy["CrRendererMain"] / 1000.0 / changes
+    # Thread time: what the page's work costs, less dependent on the machine's load than
+    # the wall-clock busy time.
+    summary["main thread CPU"] = cpu / 1000.0 / changes
+    summary["style recalculations"] = (
+        sum(1 for e in main if e["name"] == "UpdateLayoutTree") / changes
+    )
     summary["other threads busy"] = (
         sum(value for name, value in busy.items() if name not in ("CrRendererMain", "?"))
         / 1000.0
