@@ -85,6 +85,11 @@ class NumberField(JSComponent):
     message = param.String(default="")
     commits = param.Integer(default=0)
 
+    # Panel holds every browser event 50 ms (``Syncable._debounce``) to merge bursts; a
+    # field only commits on Enter, focus loss or a spinner click and the pages merge
+    # bursts of runs themselves, so the hold only delayed every redraw by 50 ms.
+    _debounce = 0
+
     _stylesheets = [_FIELD_CSS]
 
     _esm = """
