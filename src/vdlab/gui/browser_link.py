@@ -9,6 +9,8 @@ bar, and what happens when the connection to the server is lost.
   (``?speed=25&steer_deg=2``) with ``history.replaceState``, so the address always
   reproduces the experiment (copy it to a classmate, an instructor or a bug report) and
   the browser's Back button is not filled with every run;
+- it keeps BokehJS from rewriting a style sheet with the text it already has
+  (:data:`KEEP_UNCHANGED_STYLE_SHEETS`);
 - when the websocket closes (a server restart, a dropped network) it shows a banner
   across the top of the page and polls the server; as soon as the server answers it
   reloads the page, which brings the saved session back. Bokeh's own reconnection to the
@@ -27,6 +29,32 @@ from vdlab.gui.store import COOKIE_NAME, KEEP_DAYS
 
 RECONNECT_POLL_MS = 1500
 """How often a page that lost its server asks whether it is back [ms]."""
+QUERY_DELAY_MS = 250
+"""The address bar is written this long after the last run's query [ms]: Chromium's
+``history.replaceState`` took 10-17 ms of the page's main thread, which in the run's own
+message delayed painting its plots."""
+
+
+KEEP_UNCHANGED_STYLE_SHEETS = """
+(() => {
+  const dom = window.Bokeh?.require?.("core/dom");
+  const proto = dom?.InlineStyleSheet?.prototype;
+  if (proto === undefined || typeof proto._update !== "function" || proto._vdlab_kept) {
+    return;
+  }
+  const update = proto._update;
+  proto._update = function (css) {
+    if (this.el.textContent !== css) { update.call(this, css); }
+  };
+  proto._vdlab_kept = true;
+})();
+"""
+"""Browser code run once per page: BokehJS (3.9) rewrites the position style sheet of
+every renderer of a figure on each of its paints, mostly with unchanged text; Chromium then
+re-parses each sheet and recalculates the styles of its shadow root before the next
+frame. With about 60 renderers on the cornering page that was 22 style recalculations per
+run and a third of the browser's time of a redraw (docs/gui.md); a sheet whose text does
+change is still written."""
 
 
 class BrowserLink(JSComponent):
@@ -45,6 +73,7 @@ class BrowserLink(JSComponent):
     keep_days = param.Number(default=KEEP_DAYS)
 
     _esm = f"""
+    {KEEP_UNCHANGED_STYLE_SHEETS}
     const COOKIE = "{COOKIE_NAME}";
     function banner() {{
       let el = document.querySelector(".vdlab-connection-banner");
@@ -78,15 +107,20 @@ class BrowserLink(JSComponent):
             "SameSite=Strict";
         }}
       }};
-      const set_query = () => {{
+      const write_query = () => {{
         const search = model.query ? "?" + model.query : "";
         if (window.location.search !== search) {{
           const url = window.location.pathname + search + window.location.hash;
           window.history.replaceState(window.history.state, "", url);
         }}
       }};
+      let pending = null;
+      const set_query = () => {{
+        clearTimeout(pending);
+        pending = setTimeout(write_query, {QUERY_DELAY_MS});
+      }};
       set_cookie();
-      if (model.query) {{ set_query(); }}
+      if (model.query) {{ write_query(); }}
       model.on("browser_id", set_cookie);
       model.on("query", set_query);
       let lost = false;

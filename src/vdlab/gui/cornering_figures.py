@@ -12,7 +12,7 @@ from __future__ import annotations
 import html
 
 import numpy as np
-from bokeh.models import ColumnDataSource, CrosshairTool, HoverTool, Span
+from bokeh.models import ColumnDataSource, CrosshairTool, HoverTool, Label, Span
 
 from vdlab.gui.cornering_fields import OUTPUTS, TIME_OUTPUT, axis_label, format_number
 from vdlab.gui.style import (
@@ -35,8 +35,9 @@ OVERLAY_LEGEND_HEIGHT = 62
 """Height of the faded runs' list [px], fixed so that a new label never re-lays out the page."""
 TIME_HEIGHT = 270
 _EMPTY_RUN = ("t", "a", "b")
-_EMPTY_OVERLAY = ("t", "a", "b", "X", "Y")
-_PEAK_KEYS = ("t", "v", "text", "dx", "dy", "align")
+_OVERLAY_COLUMNS = ("t", "a", "b", "X", "Y")
+_PEAK_KEYS = ("t", "v", "colour")
+_NO_POINTS = np.zeros(0, np.float32)
 
 
 def _empty(keys) -> dict:
@@ -52,23 +53,34 @@ class CorneringFigures:
         self.path_sources = {
             m: ColumnDataSource(_empty(("X", "Y")), name=f"path-{m}") for m in MODELS
         }
-        self.outline_sources = {
-            m: ColumnDataSource({"xs": [], "ys": []}, name=f"outline-{m}") for m in MODELS
-        }
+        # One source (and one glyph renderer per plot) for both models' outlines, one for
+        # their peaks and one for every faded run: BokehJS re-styles every glyph renderer
+        # whose data change and rewrites its position style sheet on every paint, which
+        # cost more than drawing their few points (see docs/gui.md).
+        self.outline_source = ColumnDataSource({"xs": [], "ys": [], "colour": []}, name="outlines")
+        self._outline_rows: dict = {m: {"xs": [], "ys": []} for m in MODELS}
         self.peak_sources = {
-            (plot, m): ColumnDataSource({key: [] for key in _PEAK_KEYS}, name=f"peak-{plot}-{m}")
+            plot: ColumnDataSource({key: [] for key in _PEAK_KEYS}, name=f"peak-{plot}")
             for plot in ("first", "second")
-            for m in MODELS
         }
-        self.overlay_sources = [
-            {m: ColumnDataSource(_empty(_EMPTY_OVERLAY), name=f"overlay-{slot}-{m}")
-             for m in MODELS}
-            for slot in range(overlay_limit)
-        ]  # fmt: skip
+        self._peak_rows: dict = {}
+        self.peak_labels: dict = {}
+        """``(plot, model)`` → the Label with the value of the model's peak."""
+        rows = [(slot, model) for slot in range(overlay_limit) for model in MODELS]
+        self.overlay_source = ColumnDataSource(
+            {**{key: [_NO_POINTS] * len(rows) for key in _OVERLAY_COLUMNS},
+             "colour": [faded(MODEL_COLOURS[m], OVERLAY_STRENGTH) for _, m in rows],
+             "dash": [OVERLAY_DASHES[slot % 3] for slot, _ in rows]},
+            name="overlays",
+        )  # fmt: skip
+        self._overlay_rows: list[dict | None] = [None] * len(rows)
+        """Each row's arrays (row = slot * 2 + model index), None for an unused slot."""
+        self._shown = {m: True for m in MODELS}
         first_spec, second_spec = OUTPUTS[first], OUTPUTS[second]
         self.fig_first = new_figure(
             first_spec.label, axis_label(TIME_OUTPUT), axis_label(first_spec), height=TIME_HEIGHT
         )
+        self.fig_first.name = "plot-first"
         self.fig_second = new_figure(
             second_spec.label, axis_label(TIME_OUTPUT), axis_label(second_spec),
             height=TIME_HEIGHT, x_range=self.fig_first.x_range,
@@ -86,7 +98,7 @@ class CorneringFigures:
         self.fig_path.y_range.flipped = True
         self.model_renderers: dict[str, list] = {m: [] for m in MODELS}
         self._visible: dict[str, bool] = {}
-        self.overlay_renderers = [{m: [] for m in MODELS} for _ in range(overlay_limit)]
+        self.overlay_renderers: list = []
         self._build_lines()
         self._build_readouts()
 
@@ -103,15 +115,10 @@ class CorneringFigures:
             (self.fig_path, "X", "Y", self.path_sources),
         )
         for fig, x, y, sources in plots:
-            for slot in range(self.overlay_limit):
-                for model in MODELS:
-                    line = fig.line(
-                        x, y, source=self.overlay_sources[slot][model],
-                        color=faded(MODEL_COLOURS[model], OVERLAY_STRENGTH), line_width=2.5,
-                        line_dash=OVERLAY_DASHES[slot % 3], visible=False,
-                    )  # fmt: skip
-                    self._visible[line.id] = False
-                    self.overlay_renderers[slot][model].append(line)
+            self.overlay_renderers.append(fig.multi_line(
+                x, y, source=self.overlay_source, line_color="colour", line_dash="dash",
+                line_width=2.5,
+            ))  # fmt: skip
             for model in MODELS:
                 line = fig.line(
                     x, y, source=sources[model], color=MODEL_COLOURS[model],
@@ -120,13 +127,8 @@ class CorneringFigures:
                 )  # fmt: skip
                 self.model_renderers[model].append(line)
             if fig is self.fig_path:
-                for model in MODELS:
-                    patch = fig.patches(
-                        "xs", "ys", source=self.outline_sources[model],
-                        fill_color=MODEL_COLOURS[model], fill_alpha=0.25,
-                        line_color=MODEL_COLOURS[model], line_width=1.5,
-                    )  # fmt: skip
-                    self.model_renderers[model].append(patch)
+                fig.patches("xs", "ys", source=self.outline_source, fill_color="colour",
+                            fill_alpha=0.25, line_color="colour", line_width=1.5)  # fmt: skip
             # No Bokeh legend: one static HTML legend serves every plot
             # (:func:`model_legend_html`) and the faded runs are listed in HTML under the
             # trajectory (:func:`overlay_legend_html`). A Bokeh legend re-creates its items'
@@ -135,6 +137,10 @@ class CorneringFigures:
             for range_ in (fig.x_range, fig.y_range):
                 if hasattr(range_, "only_visible"):
                     range_.only_visible = True
+                # The browser's autoscaled bounds stay in the browser: sent back, they were
+                # a message per range and run (10 ms of the browser's time) that the server
+                # never reads; a zoom reaches the server as a RangesUpdate event.
+                range_.syncable = False
 
     def _build_readouts(self) -> None:
         # One vertical line follows the mouse across both time plots (they share the time
@@ -148,16 +154,19 @@ class CorneringFigures:
             hover = HoverTool(renderers=lines, mode="vline", name=f"hover-{name}",
                               tooltips=[("t", "@t{0.000} s"), ("value", f"@{column}{{0.0000}}")])  # fmt: skip
             fig.add_tools(hover)
+            source = self.peak_sources[name]
+            fig.scatter("t", "v", source=source, size=9, marker="circle", fill_color="white",
+                        line_color="colour", line_width=2.5)  # fmt: skip
+            # The values are Label annotations, not a text glyph: BokehJS lays out a text
+            # glyph's labels again in each of its five glyph views (the selected, muted,
+            # ... variants) on every data change, 20 ms of the browser's CPU per run for
+            # the four labels (docs/gui.md).
             for model in MODELS:
-                source = self.peak_sources[(name, model)]
-                marker = fig.scatter("t", "v", source=source, size=9, marker="circle",
-                                     fill_color="white", line_color=MODEL_COLOURS[model],
-                                     line_width=2.5)  # fmt: skip
-                label = fig.text("t", "v", text="text", source=source, text_font_size="12px",
-                                 text_color=MODEL_COLOURS[model], x_offset="dx",
-                                 y_offset="dy", text_align="align",
-                                 text_baseline="middle")  # fmt: skip
-                self.model_renderers[model].extend([marker, label])
+                label = Label(x=0.0, y=0.0, text="", visible=False, text_font_size="12px",
+                              text_color=MODEL_COLOURS[model], text_baseline="middle",
+                              name=f"peak-label-{name}-{model}")  # fmt: skip
+                fig.add_layout(label)
+                self.peak_labels[(name, model)] = label
         path_lines = [r for m in MODELS for r in self.model_renderers[m]
                       if r in self.fig_path.renderers and hasattr(r.glyph, "line_width")
                       and not hasattr(r.glyph, "fill_alpha")]  # fmt: skip
@@ -199,8 +208,20 @@ class CorneringFigures:
             else:
                 self.sources[model].data = state.plot_series(model, first, second, pixels=pixels)
                 self.path_sources[model].data = state.path_series(model, pixels=pixels)
-            self.outline_sources[model].data = state.vehicle_outlines(model)
+            self._outline_rows[model] = state.vehicle_outlines(model)
+        self._send_outlines()
         self.draw_peaks(state, first, second)
+
+    def _send_outlines(self) -> None:
+        # Plain lists: a few corners each, which as arrays were one websocket frame apiece.
+        data = {"xs": [], "ys": [], "colour": []}
+        for model in MODELS:
+            if self._shown[model]:
+                rows = self._outline_rows[model]
+                data["xs"] += [np.asarray(x, dtype=float).tolist() for x in rows["xs"]]
+                data["ys"] += [np.asarray(y, dtype=float).tolist() for y in rows["ys"]]
+                data["colour"] += [MODEL_COLOURS[model]] * len(rows["xs"])
+        self.outline_source.data = data
 
     def draw_window(self, state, first: str, second: str, window, pixels=None) -> None:
         """Re-decimate the time plots for the window ``(low, high)`` [s] a zoom shows."""
@@ -215,7 +236,7 @@ class CorneringFigures:
             unit = OUTPUTS[output].unit
             for index, model in enumerate(MODELS):
                 found = state.peak(model, output)
-                data = {key: [] for key in _PEAK_KEYS}
+                row = None
                 if found is not None:
                     time, value, end = *found, state.end_time()
                     # The values go inside the plot: below a positive peak, above a
@@ -223,14 +244,32 @@ class CorneringFigures:
                     # the same place stack; left of a peak in the run's second half.
                     step = 14 * (index + 1)
                     right_half = end is not None and time > 0.5 * end
-                    data = {"t": [time], "v": [value],
-                            "text": [f"{format_number(value)} {unit} at {time:.3g} s"],
-                            "dx": [-8 if right_half else 8], "dy": [step if value >= 0 else -step],
-                            "align": ["right" if right_half else "left"]}  # fmt: skip
-                self.peak_sources[(name, model)].data = data
+                    row = {"t": time, "v": value,
+                           "text": f"{format_number(value)} {unit} at {time:.3g} s",
+                           "dx": -8 if right_half else 8, "dy": step if value >= 0 else -step,
+                           "align": "right" if right_half else "left",
+                           "colour": MODEL_COLOURS[model]}  # fmt: skip
+                self._peak_rows[(name, model)] = row
+        self._send_peaks()
+
+    def _send_peaks(self) -> None:
+        for name, source in self.peak_sources.items():
+            rows = [self._peak_rows.get((name, model)) for model in MODELS
+                    if self._shown[model]]  # fmt: skip
+            rows = [row for row in rows if row is not None]
+            source.data = {key: [row[key] for row in rows] for key in _PEAK_KEYS}
+            for model in MODELS:
+                label, row = self.peak_labels[(name, model)], self._peak_rows.get((name, model))
+                if row is None or not self._shown[model]:
+                    label.visible = False
+                    continue
+                # Bokeh sends only the properties whose value changed; a Label's y offset
+                # points up, ``dy`` [px] down.
+                label.update(x=row["t"], y=row["v"], text=row["text"], x_offset=row["dx"],
+                             y_offset=-row["dy"], text_align=row["align"], visible=True)  # fmt: skip
 
     def draw_overlays(self, state, slots: dict, first: str, second: str, force: bool) -> dict:
-        """Show the session's overlays; only a newly kept run's slot gets new data.
+        """Show the session's overlays; only a newly kept run's rows get new data.
 
         ``slots`` maps an overlay's run number to its slot (kept between calls, so one run
         sends one slot's data and keeps its line dash); returns the updated mapping.
@@ -238,34 +277,69 @@ class CorneringFigures:
         """
         overlays = state.overlays
         alive = {overlay.number for overlay in overlays}
+        freed = [slot for number, slot in slots.items() if number not in alive]
         slots = {number: slot for number, slot in slots.items() if number in alive}
         free = [slot for slot in range(self.overlay_limit) if slot not in slots.values()]
+        changed = set()
+        for slot in freed:
+            for index in range(len(MODELS)):
+                self._overlay_rows[slot * len(MODELS) + index] = None
+                changed.add(slot * len(MODELS) + index)
         for overlay in overlays:
             fresh = overlay.number not in slots
             if fresh:
                 slots[overlay.number] = free.pop(0)
             if fresh or force:
                 slot = slots[overlay.number]
-                for model in MODELS:
+                for index, model in enumerate(MODELS):
                     columns = overlay.columns.get(model)
-                    data = _empty(_EMPTY_OVERLAY)
-                    if columns is not None:
-                        data = _overlay_data(columns, first, second)
-                    self.overlay_sources[slot][model].data = data
+                    row = slot * len(MODELS) + index
+                    self._overlay_rows[row] = (
+                        None if columns is None else _overlay_data(columns, first, second)
+                    )
+                    changed.add(row)
+        self._send_overlays(None if force else changed)
         return slots
 
-    def apply_visibility(self, shown: dict, used_slots) -> None:
-        """Show each model's renderers per its checkbox, and the used overlay slots.
+    def _send_overlays(self, rows=None) -> None:
+        """Send the overlay rows ``rows`` as a patch (None: the whole source), each empty
+        if unused or its model is hidden."""
+
+        def shown(row):
+            data = self._overlay_rows[row]
+            if data is None or not self._shown[MODELS[row % len(MODELS)]]:
+                return dict.fromkeys(_OVERLAY_COLUMNS, _NO_POINTS)
+            return data
+
+        if rows is None:
+            everything = [shown(row) for row in range(len(self._overlay_rows))]
+            self.overlay_source.data = {
+                **{key: [data[key] for data in everything] for key in _OVERLAY_COLUMNS},
+                "colour": self.overlay_source.data["colour"],
+                "dash": self.overlay_source.data["dash"],
+            }
+        elif rows:
+            patches = {key: [] for key in _OVERLAY_COLUMNS}
+            for row in sorted(rows):
+                data = shown(row)
+                for key in _OVERLAY_COLUMNS:
+                    patches[key].append((row, data[key]))
+            self.overlay_source.patch(patches)
+
+    def apply_visibility(self, shown: dict) -> None:
+        """Show each model's lines per its checkbox; its outlines, peaks and faded runs
+        are left out of their shared sources.
 
         Only what changes is sent (the state is kept here: reading a Bokeh property back
         costs as much as setting it).
         """
-        used = set(used_slots)
         for model in MODELS:
             self._set_visible(self.model_renderers[model], shown[model])
-            for slot in range(self.overlay_limit):
-                self._set_visible(self.overlay_renderers[slot][model],
-                                  shown[model] and slot in used)  # fmt: skip
+        if dict(shown) != self._shown:
+            self._shown = dict(shown)
+            self._send_overlays()
+            self._send_outlines()
+            self._send_peaks()
 
     def _set_visible(self, renderers, visible: bool) -> None:
         for renderer in renderers:
