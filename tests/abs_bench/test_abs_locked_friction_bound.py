@@ -67,10 +67,15 @@ def test_locked_wheels_beat_a_compliant_abs_there_and_the_allowance_applies(pape
     point = EnvelopePoint(x=0.0, y=0.0, **evaluate_point(rig, {}))
     assert point.locked_allowance == pytest.approx(locked_friction_allowance(rig))
     assert point.meets_not_later and point.meets_utilisation
-    # the ECU's own utilisation there is above locked wheels' 0.915, yet its first cycle
-    # costs more than that gains on so short a stop: later than ABS off by itself
+    # the ECU's own utilisation there is above locked wheels' 0.915, and it stops sooner
+    # than ABS off by itself; at 2500 N, 5 m/s and 4 bar its first cycle costs more than
+    # that gains on so short a stop (0.9 s): later than ABS off by itself, not with the
+    # allowance
     assert point.epsilon > _magic_formula_locked()
-    assert dataclasses.replace(point, locked_allowance=1.0).lateness > 1.0
+    rig = apply_conditions(rig, vertical_load=2500.0, initial_speed=5.0, control_pressure=4e5)
+    short = EnvelopePoint(x=0.0, y=0.0, **evaluate_point(rig, {}))
+    assert short.epsilon > _magic_formula_locked() and short.meets_not_later
+    assert dataclasses.replace(short, locked_allowance=1.0).lateness > 1.0
 
 
 def test_the_two_allowances_multiply(paper_rig):

@@ -36,7 +36,8 @@ peripheral speeds ``u_i = ω_i R_i`` — and the chamber pressures of its modula
    ======================  =============================================  ===========
    phase                   leaves when                                    valve
    ======================  =============================================  ===========
-   ``BUILD`` (initial)     ``a < -a`` → ``HOLD_DECEL``                     build
+   ``BUILD`` (initial)     ``a < -a`` → ``HOLD_DECEL``, or ``RELEASE``     build
+                           if the wheel diverges (below)
    ``HOLD_DECEL``          ``λ > λ1`` → ``RELEASE``;                       hold
                            ``a > -a`` → ``BUILD_PULSED``
    ``RELEASE``             ``a > -a`` and (``λ < λ1`` or ``a > +a``)       release
@@ -51,7 +52,15 @@ peripheral speeds ``u_i = ω_i R_i`` — and the chamber pressures of its modula
    ======================  =============================================  ===========
 
    and in any phase but ``RELEASE``, ``λ > λ2`` → ``RELEASE`` (a safety net against
-   lock). "Pulsed" builds for ``n_on`` cycles and holds for ``n_off``, the handbook's
+   lock). A wheel *diverges* when, crossing ``-a``, its deceleration grows by more than
+   ``DIVERGING_JERK_FRACTION`` of what the brake's torque rise would give a wheel without
+   grip (and at least by ``DIVERGING_JERK``): past the friction peak the tyre force no longer
+   grows with the brake torque, the rise goes into the wheel's inertia, and a hold at the
+   pressure the first build-up has reached (above the lock pressure, the chamber still
+   filling) would let it lock — on a surface whose locked friction is far below its peak
+   (the drum), a locked wheel turns again only after a deep vent. On the rising branch
+   the tyre takes the torque rise and the wheel's deceleration grows slowly (the hold
+   stands). "Pulsed" builds for ``n_on`` cycles and holds for ``n_off``, the handbook's
    re-application "in small steps". The extra exits of ``RELEASE`` and ``HOLD_RECOVER``
    (slip conditions) keep a wheel that locked during the pneumatic delay from being held
    locked (its acceleration is then zero, above ``-a``). While no wheel crosses ``-a`` or
@@ -119,7 +128,8 @@ STATE_TRIP_PRESSURE_ROW = 3  # chamber pressure when the wheel last became unsta
 STATE_PULSE_TARGET_ROW = 4  # the pressure the current build pulse may reach [Pa]
 STATE_PREVIOUS_PRESSURE_ROW = 5  # chamber pressure at the previous cycle [Pa]
 STATE_PREDICTED_PRESSURE_ROW = 6  # the pressure when a command given now takes effect [Pa]
-N_STATE_VALUE_ROWS = 7
+STATE_PREVIOUS_ACCELERATION_ROW = 7  # the wheel's peripheral acceleration a cycle ago [m/s²]
+N_STATE_VALUE_ROWS = 8
 
 # a wheel's request before its modulator combines the two of its pair, in the order of
 # how much they reduce the pressure (select-low takes the larger, select-high the smaller)
@@ -139,6 +149,18 @@ N_REFERENCE = 6
 
 REGRIP = 1
 """Event of :func:`wheel_logic`: the wheel's recovery ended, it grips again."""
+
+DIVERGING_JERK_FRACTION = 0.25
+"""The fraction of a gripless wheel's jerk — the chamber pressure's rise × brake gain × R / I
+— above which a wheel's growing deceleration tells the ECU that the tyre no longer takes
+the brake's torque rise (past the peak, observed 0.5-0.9 on the drum at 5000 N; before it,
+below 0.1 on cobblestone, whose slip grows far before its peak at 0.4) [-]."""
+
+DIVERGING_JERK = 200.0
+"""The least jerk of a diverging wheel [m/s³], for a chamber pressure that has stopped
+rising (a gripless wheel's jerk is then zero): 1 m/s² per 5 ms cycle, several times what a
+wheel on the rising branch shows while the drums' deceleration settles (below 0.5 m/s² per
+cycle on cobblestone), a fifth of a wheel just past the drum's peak at 6 bar (3.5)."""
 
 SLOPE_FILTER_TIME = 0.02
 """Time constant of the low-pass filter on the followed wheel's deceleration [s]: a few
@@ -268,11 +290,15 @@ def correct_reference(time, regrip_speed, reference, ecu, plausible):
 
 
 @njit(cache=True)
-def wheel_logic(phase, seen_plus, pulse_count, accel, slip, dec, acc, strong, lam1, lam2):
+def wheel_logic(
+    phase, seen_plus, pulse_count, accel, slip, dec, acc, strong, lam1, lam2, diverging
+):
     """One ECU decision for one wheel (the table of the module docstring).
 
     ``dec`` is the (negative) ``-a`` threshold, ``acc`` and ``strong`` ``+a`` and ``+A``
-    [m/s²]; ``lam1``, ``lam2`` the slip thresholds in force [-].
+    [m/s²]; ``lam1``, ``lam2`` the slip thresholds in force [-]; ``diverging`` whether
+    the wheel's deceleration grows as a wheel past its friction peak does (the module
+    docstring): the first build-up then releases at ``-a`` instead of holding.
     Returns (phase, seen_plus, pulse_count, request, event); the request is one of the
     ``REQUEST_*`` codes (a pulsed build is timed per modulator, :func:`pulsed_valve`).
     """
@@ -281,7 +307,7 @@ def wheel_logic(phase, seen_plus, pulse_count, accel, slip, dec, acc, strong, la
         phase = PHASE_RELEASE
     elif phase == PHASE_BUILD:
         if accel < dec:
-            phase = PHASE_HOLD_DECEL
+            phase = PHASE_RELEASE if diverging else PHASE_HOLD_DECEL
     elif phase == PHASE_HOLD_DECEL:
         if slip > lam1:
             phase = PHASE_RELEASE
@@ -501,6 +527,14 @@ def ecu_cycle(
         rise = max(chamber_pressure[i] - wheel_values[STATE_PREVIOUS_PRESSURE_ROW, i], 0.0)
         wheel_values[STATE_PREVIOUS_PRESSURE_ROW, i] = chamber_pressure[i]
         wheel_values[STATE_PREDICTED_PRESSURE_ROW, i] = chamber_pressure[i] + rise * delay
+        jerk = wheel_values[STATE_PREVIOUS_ACCELERATION_ROW, i] - accelerations[i]
+        wheel_values[STATE_PREVIOUS_ACCELERATION_ROW, i] = accelerations[i]
+        free_jerk = (
+            rise
+            * ecu_wheels[ECU_BRAKE_DECELERATION_ROW, i]
+            / ecu_wheels[ECU_INERTIA_DECELERATION_ROW, i]
+        )
+        diverging = jerk > max(DIVERGING_JERK_FRACTION * free_jerk, DIVERGING_JERK * cycle)
         phase, seen, count, request, event = wheel_logic(
             before,
             wheel_codes[STATE_SEEN_PLUS_ROW, i],
@@ -512,6 +546,7 @@ def ecu_cycle(
             ecu[ECU_STRONG_ACCELERATION_THRESHOLD],
             lam1,
             lam2,
+            diverging,
         )
         building = before == PHASE_BUILD or before == PHASE_BUILD_PULSED
         if building and (phase == PHASE_HOLD_DECEL or phase == PHASE_RELEASE):
