@@ -9,6 +9,7 @@ entries, are those of :mod:`vdlab.abs_bench.packing`.
 """
 
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -25,6 +26,7 @@ from vdlab.abs_bench.ecu_kernels import (
     STATE_REQUEST_ROW,
     ecu_cycle,
 )
+from vdlab.abs_bench.kernel_cache import drop_stale_cache, package_sources
 from vdlab.abs_bench.packing import (
     ECU_CODE_DELAY_CYCLES,
     ECU_CODE_STEPS_PER_CYCLE,
@@ -81,6 +83,11 @@ from vdlab.abs_bench.packing import (
 )
 from vdlab.abs_bench.pneumatics import BUILD, HOLD
 from vdlab.abs_bench.wheel_kernels import N_SCRATCH_ROWS, coupled_step
+
+# the loop inlines the ECU, pneumatics, wheel and tyre kernels of other modules, which
+# numba's cache index does not watch: drop it when one of them is newer
+_PACKAGE = Path(__file__).parent
+drop_stale_cache(__file__, package_sources(_PACKAGE, _PACKAGE.parent / "tyres"))
 
 
 @njit(cache=True)
