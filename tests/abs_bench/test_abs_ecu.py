@@ -99,3 +99,26 @@ def test_utilisation_where_it_used_to_collapse(paper_rig, conditions):
         run = run + (r.time[k] - r.time[k - 1]) if vented[k] and vented[k - 1] else 0.0
         longest = max(longest, run)
     assert longest <= 0.1
+
+
+def test_the_first_build_up_releases_a_diverging_wheel_and_holds_one_that_grips():
+    # the cycle's table (docs/abs.md): from BUILD, a < -a is a hold, unless the wheel
+    # diverges (its deceleration growing as past the friction peak): then a release
+    from vdlab.abs_bench.ecu_kernels import (
+        PHASE_BUILD,
+        PHASE_HOLD_DECEL,
+        PHASE_RELEASE,
+        REQUEST_HOLD,
+        REQUEST_RELEASE,
+        wheel_logic,
+    )
+
+    common = (0, 0, -25.0, 0.05, -20.0, 4.0, 30.0, 0.15, 0.4)
+    held = wheel_logic(PHASE_BUILD, *common, False)
+    released = wheel_logic(PHASE_BUILD, *common, True)
+    assert held[0] == PHASE_HOLD_DECEL and held[3] == REQUEST_HOLD
+    assert released[0] == PHASE_RELEASE and released[3] == REQUEST_RELEASE
+    # above -a the wheel follows the drums: no decision, diverging or not
+    assert wheel_logic(PHASE_BUILD, 0, 0, -15.0, 0.05, -20.0, 4.0, 30.0, 0.15, 0.4, True)[0] == (
+        PHASE_BUILD
+    )

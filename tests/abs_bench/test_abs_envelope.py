@@ -45,6 +45,33 @@ def test_the_requirements_hold_with_equal_loads(paper_rig, surface, load, speed,
     assert point.longest_lock <= 0.1
 
 
+# the points where the first build-up used to hold a wheel past its peak at a pressure
+# above the lock pressure (docs/abs.md, the envelope's misses): drum, equal loads, 5 m/s
+# (epsilon 0.52-0.74, locks of 0.101-0.108 s), 5000 N at 15 m/s and 6 bar (epsilon 0.695)
+FIRST_CYCLE_POINTS = [
+    (5000.0, 5.0, 8e5),
+    (4000.0, 5.0, 6e5),
+    (2500.0, 5.0, 4e5),
+    (5000.0, 15.0, 6e5),
+]
+
+
+@pytest.mark.parametrize("load, speed, pressure", FIRST_CYCLE_POINTS)
+def test_the_first_cycle_releases_a_diverging_wheel_in_time(paper_rig, load, speed, pressure):
+    point = _point(paper_rig, surface="drum", vertical_load=load, initial_speed=speed,
+                   control_pressure=pressure)  # fmt: skip
+    assert point.abs_off_locks and point.epsilon >= 0.80
+    assert point.meets_not_later and point.longest_lock <= 0.1
+
+
+def test_select_high_with_the_front_axle_light_on_cobblestone_is_not_later(paper_rig):
+    # was 4.2 tolerances later than ABS off (axle 2:1, select-high, 5000 N, 5 m/s, 8 bar)
+    loads = {w: 5000.0 * (0.5 + 0.25 * (int(w[0]) - 1)) for w in WHEEL_LABELS}
+    point = _point(paper_rig, surface="cobblestone-dry", wheel_loads=loads, initial_speed=5.0,
+                   control_pressure=8e5, select="high", rear_select="high")  # fmt: skip
+    assert point.meets_not_later and point.meets_no_lock
+
+
 @pytest.mark.parametrize("surface", ["drum", "asphalt-dry", "snow"])
 @pytest.mark.parametrize("pattern", ["left-right", "axle"])
 def test_the_requirements_hold_with_uneven_loads_and_wheel_by_wheel_control(
