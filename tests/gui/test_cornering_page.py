@@ -9,6 +9,7 @@ from page_actions import commit, upload
 
 from vdlab import cornering as core
 from vdlab.gui import app as app_module
+from vdlab.gui.cornering_figures import CLOSE_PEAKS
 from vdlab.gui.cornering_page import CorneringPage, create_page
 from vdlab.gui.cornering_state import CorneringSession
 from vdlab.gui.pages import PAGES, PageEntry
@@ -96,8 +97,12 @@ def test_model_checkboxes_hide_one_colour_everywhere(page):
     assert peak_colours() == [[MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]]] * 2
     assert labelled() == {(plot, m) for plot in ("first", "second") for m in MODELS}
     time, value = page.state.peak("nonlinear", page.first_output.value)
+    _, linear_value = page.state.peak("linear", page.first_output.value)
     label = figures.peak_labels[("first", "nonlinear")]
-    assert (label.x, label.y) == (time, value)
+    # two close peaks of one sign label from the inner one (test below), else their own
+    close = abs(value - linear_value) <= CLOSE_PEAKS * max(abs(value), abs(linear_value))
+    inner = min(value, linear_value) if value >= 0 else max(value, linear_value)
+    assert (label.x, label.y) == (time, inner if close else value)
     assert label.text.startswith(format_number(value)) and label.text.endswith(f"at {time:.3g} s")
     page.show_model["linear"].value = False
     assert all(not r.visible for r in figures.model_renderers["linear"])
@@ -116,6 +121,26 @@ def test_model_checkboxes_hide_one_colour_everywhere(page):
     assert peak_colours() == [[MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]]] * 2
     assert outline_colours() == {MODEL_COLOURS["linear"], MODEL_COLOURS["nonlinear"]}
     assert len(labelled()) == 4
+
+
+def test_the_labels_of_two_close_peaks_stack_from_the_inner_one():
+    from vdlab.gui.cornering_figures import _stack_close_labels
+
+    def rows(*values):
+        return [{"v": v, "anchor": v} for v in values]
+
+    close = rows(-1.859, -1.965)  # the lateral velocities of a 30 m/s step: 5.4 % apart
+    _stack_close_labels(close)
+    assert [row["anchor"] for row in close] == [-1.859, -1.859]  # above a negative peak
+    positive = rows(9.923, 9.907)
+    _stack_close_labels(positive)
+    assert [row["anchor"] for row in positive] == [9.907, 9.907]  # below a positive peak
+    for apart in (rows(10.0, 8.0), rows(1.0, -1.0)):  # 20 % apart; opposite sides
+        _stack_close_labels(apart)
+        assert [row["anchor"] for row in apart] == [row["v"] for row in apart]
+    one = [None, {"v": 2.0, "anchor": 2.0}]  # a hidden or empty model
+    _stack_close_labels(one)
+    assert one[1]["anchor"] == 2.0
 
 
 def test_every_axis_label_carries_a_unit(page):

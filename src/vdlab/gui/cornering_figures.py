@@ -44,6 +44,27 @@ def _empty(keys) -> dict:
     return {key: np.zeros(0, np.float32) for key in keys}
 
 
+CLOSE_PEAKS = 0.15
+"""Two peaks of one sign closer than this fraction of the larger one [-] are less than
+about 25 px apart on a time plot (its range spans the peak plus padding over about 200 px):
+their labels stack from the same height, or a 14 px step would not keep them apart."""
+
+
+def _stack_close_labels(rows: list) -> None:
+    """Anchor the value labels of two close peaks of one sign at the inner peak (the one
+    nearer zero, on the side the labels go), so that their steps of 14 px stack them."""
+    if any(row is None for row in rows) or len(rows) != 2:
+        return
+    values = [row["v"] for row in rows]
+    if (values[0] >= 0) != (values[1] >= 0):
+        return
+    if abs(values[0] - values[1]) > CLOSE_PEAKS * max(abs(values[0]), abs(values[1])):
+        return
+    inner = min(values) if values[0] >= 0 else max(values)
+    for row in rows:
+        row["anchor"] = inner
+
+
 class CorneringFigures:
     """The page's Bokeh figures and sources for ``overlay_limit`` faded runs."""
 
@@ -248,8 +269,9 @@ class CorneringFigures:
                            "text": f"{format_number(value)} {unit} at {time:.3g} s",
                            "dx": -8 if right_half else 8, "dy": step if value >= 0 else -step,
                            "align": "right" if right_half else "left",
-                           "colour": MODEL_COLOURS[model]}  # fmt: skip
+                           "colour": MODEL_COLOURS[model], "anchor": value}  # fmt: skip
                 self._peak_rows[(name, model)] = row
+            _stack_close_labels([self._peak_rows[(name, model)] for model in MODELS])
         self._send_peaks()
 
     def _send_peaks(self) -> None:
@@ -265,7 +287,7 @@ class CorneringFigures:
                     continue
                 # Bokeh sends only the properties whose value changed; a Label's y offset
                 # points up, ``dy`` [px] down.
-                label.update(x=row["t"], y=row["v"], text=row["text"], x_offset=row["dx"],
+                label.update(x=row["t"], y=row["anchor"], text=row["text"], x_offset=row["dx"],
                              y_offset=-row["dy"], text_align=row["align"], visible=True)  # fmt: skip
 
     def draw_overlays(self, state, slots: dict, first: str, second: str, force: bool) -> dict:
