@@ -56,6 +56,32 @@ def test_a_run_over_its_budget_is_stopped_and_the_others_are_served(pool):
     assert set(pool.worker_pids()) != pids
 
 
+class _Asker:
+    """Stands for the page that asked for a run: its done-callback names it."""
+
+    def done(self, future) -> None:
+        self.result = future.result()
+
+
+def test_the_pool_lets_go_of_a_finished_task(pool):
+    # A served page's run future names the page in its done-callback; a pool thread that
+    # kept its last task would keep a closed session's page (and the run's result) alive.
+    import gc
+    import weakref
+
+    asker = _Asker()
+    future = pool.submit(math.hypot, 3.0, 4.0)
+    future.add_done_callback(asker.done)
+    assert future.result(timeout=60) == 5.0
+    gone = weakref.ref(asker)
+    del asker, future
+    deadline = time.monotonic() + 30.0  # the thread lets go right after the callback ran
+    while gone() is not None and time.monotonic() < deadline:
+        gc.collect()
+        time.sleep(0.05)
+    assert gone() is None
+
+
 def test_the_inline_runner_has_the_same_interface():
     runner = InlineRunner()
     assert runner.submit(math.hypot, 3.0, 4.0).result() == 5.0

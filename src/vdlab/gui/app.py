@@ -51,6 +51,9 @@ UNUSED_SESSION_LIFETIME_MS = 15_000
 """How long the server keeps a session whose browser went away [ms] (its saved state stays
 in the store; this only frees the server's memory)."""
 
+UNUSED_SESSION_CHECK_MS = 2_000
+"""How often the server looks for sessions to drop [ms]."""
+
 
 @dataclass
 class ServeOptions:
@@ -311,6 +314,7 @@ def serve(
     store=None,
     num_procs: int = 1,
     in_process: bool = False,
+    session_lifetime_ms: int = UNUSED_SESSION_LIFETIME_MS,
 ):
     """Start the app's server (blocks unless ``threaded``); returns the server object.
 
@@ -333,6 +337,8 @@ def serve(
         Server processes (forked after the port is bound; each has its own workers).
     in_process : bool
         Run the labs in the server's thread instead of worker processes.
+    session_lifetime_ms : int
+        How long a session whose browser went away is kept [ms] (its saved state stays).
     """
     global _OPTIONS
     _OPTIONS = ServeOptions(store=store, in_process=in_process)
@@ -349,8 +355,10 @@ def serve(
         title="vdlab",
         websocket_origin=origins,
         websocket_max_message_size=UPLOAD_MESSAGE_LIMIT,
-        check_unused_sessions=2_000,
-        unused_session_lifetime=UNUSED_SESSION_LIFETIME_MS,
+        # Bokeh's own names: ``check_unused_sessions`` (the command line's) would be taken
+        # as a Tornado setting and ignored, leaving Bokeh's 17 s check.
+        check_unused_sessions_milliseconds=min(UNUSED_SESSION_CHECK_MS, session_lifetime_ms),
+        unused_session_lifetime_milliseconds=session_lifetime_ms,
         num_procs=num_procs,
         verbose=False,
     )

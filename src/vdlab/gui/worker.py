@@ -312,43 +312,51 @@ class WorkerPool:
             task = self._queue.get()
             if task is None:
                 break
-            if not task.future.set_running_or_notify_cancel():
-                continue
-            try:
-                connection.send((next(self._ids), task.function, task.args))
-                ready = connection.poll(task.budget if task.budget > 0 else None)
-                reply = connection.recv() if ready else None
-            except (EOFError, OSError, BrokenPipeError):
-                logger.error("worker %d died during a run; starting a new one", slot)
-                self._stop(slot, process, connection)
-                process = connection = None
-                self.restarts += 1
-                task.future.set_exception(WorkerFailure("the worker process stopped"))
-                continue
-            if reply is None:
-                logger.warning(
-                    "a run exceeded its %g s budget (%s); its worker was stopped",
-                    task.budget,
-                    task.function,
-                )
-                # Killed before the future fails: when the page learns of it, the run
-                # really is stopped.
-                self._stop(slot, process, connection)
-                process = connection = None
-                self.restarts += 1
-                task.future.set_exception(RunTimeout(task.budget))
-                continue
-            _, ok, value = reply
-            if ok:
-                task.future.set_result(value)
-            else:
-                task.future.set_exception(_rebuild_error(value))
+            process, connection = self._run(slot, process, connection, task)
+            # The thread waits for the next task holding nothing of this one: its future
+            # names the page that asked (a closed session would stay in memory) and holds
+            # the result.
+            del task
         if process is not None:
             try:
                 connection.send(None)
             except OSError:
                 pass
             self._stop(slot, process, connection)
+
+    def _run(self, slot: int, process, connection, task: _Task):
+        """Run one task on the slot's worker; returns the slot's (process, connection),
+        both None once the worker was stopped."""
+        if not task.future.set_running_or_notify_cancel():
+            return process, connection
+        try:
+            connection.send((next(self._ids), task.function, task.args))
+            ready = connection.poll(task.budget if task.budget > 0 else None)
+            reply = connection.recv() if ready else None
+        except (EOFError, OSError, BrokenPipeError):
+            logger.error("worker %d died during a run; starting a new one", slot)
+            self._stop(slot, process, connection)
+            self.restarts += 1
+            task.future.set_exception(WorkerFailure("the worker process stopped"))
+            return None, None
+        if reply is None:
+            logger.warning(
+                "a run exceeded its %g s budget (%s); its worker was stopped",
+                task.budget,
+                task.function,
+            )
+            # Killed before the future fails: when the page learns of it, the run
+            # really is stopped.
+            self._stop(slot, process, connection)
+            self.restarts += 1
+            task.future.set_exception(RunTimeout(task.budget))
+            return None, None
+        _, ok, value = reply
+        if ok:
+            task.future.set_result(value)
+        else:
+            task.future.set_exception(_rebuild_error(value))
+        return process, connection
 
 
 def warm_up() -> None:
