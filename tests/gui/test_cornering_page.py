@@ -4,6 +4,7 @@ text, runs redraw the Bokeh sources, messages sit next to their field."""
 import io
 
 import numpy as np
+import panel as pn
 import pytest
 from page_actions import commit, upload
 
@@ -159,6 +160,20 @@ def test_the_shell_builds_with_every_tab():
     assert [name for name, _ in zip(tabs._names, tabs.objects, strict=True)] == [
         entry.title for entry in PAGES
     ]
+
+
+def test_a_tab_shows_a_loading_indicator_until_its_page_is_built():
+    options = app_module.ServeOptions(store=None, in_process=True)
+    shell = app_module.create_app(PAGES, options)
+    tabs = shell.objects[1]
+    slugs = [entry.slug for entry in PAGES]
+    abs_tab = tabs.objects[slugs.index("abs")]
+    (loading,) = abs_tab.objects
+    assert 'role="status"' in loading.object and "Loading the ABS lab" in loading.object
+    # The shown tab is built (outside a server at once); a tab is built when first shown.
+    assert not isinstance(tabs.objects[0].objects[0], pn.pane.HTML)
+    tabs.active = slugs.index("abs")
+    assert abs_tab.objects[0] is not loading and "Loading" not in str(abs_tab.objects[0])
 
 
 def test_websocket_origins():

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import panel as pn
 from bokeh.core.validation import silence
 from bokeh.core.validation.warnings import FIXED_SIZING_MODE
+from panel.io.state import set_curdoc
 
 from vdlab import __version__
 from vdlab.gui.browser_link import BrowserLink, configure_document
@@ -133,6 +134,22 @@ def _build(entry: PageEntry, link: _SessionLink, in_shell: bool):
         return _failed_page(entry, error)
 
 
+def _loading_pane(title: str) -> pn.pane.HTML:
+    """What a tab shows while its page is built (2-4 s for the ABS and tyre labs): a
+    turning ring and the lab's name. The style sits in the pane itself: the page-wide
+    stylesheet does not reach into a pane's shadow root."""
+    text = (
+        "<style>@keyframes vdlab-turn{to{transform:rotate(360deg)}}"
+        ".vdlab-ring{display:inline-block;width:18px;height:18px;margin-right:10px;"
+        "vertical-align:middle;border:3px solid #C8CCD0;border-top-color:#1A3A5F;"
+        "border-radius:50%;animation:vdlab-turn 0.9s linear infinite}</style>"
+        f'<div class="vdlab-loading" role="status" style="font-family:{FONT_FAMILY};'
+        f'font-size:16px;color:{MUTED_COLOUR};padding:40px 20px">'
+        f'<span class="vdlab-ring"></span>Loading the {html.escape(title)}…</div>'
+    )
+    return pn.pane.HTML(text, sizing_mode="stretch_width", margin=0)
+
+
 def create_app(pages=PAGES, options: ServeOptions | None = None) -> pn.viewable.Viewable:
     """The shell for one session: a header and a tab per lab page.
 
@@ -143,20 +160,43 @@ def create_app(pages=PAGES, options: ServeOptions | None = None) -> pn.viewable.
     pn.config.global_css = [PAGE_CSS]
     link = _SessionLink(options or _OPTIONS)
     tabs = pn.Tabs(dynamic=True, sizing_mode="stretch_width", margin=(0, 8))
+    holders = []
     for entry in pages:
-        content = pn.panel(
-            lambda entry=entry: _build(entry, link, True), defer_load=True,
-            loading_indicator=True, sizing_mode="stretch_width", min_height=400,
-        )  # fmt: skip
-        tabs.append((entry.title, content))
+        holder = pn.Column(_loading_pane(entry.title), sizing_mode="stretch_width",
+                           min_height=400, margin=0)  # fmt: skip
+        holders.append(holder)
+        tabs.append((entry.title, holder))
     slugs = [entry.slug for entry in pages]
     if link.active_lab in slugs:
         tabs.active = slugs.index(link.active_lab)
+    built: set[int] = set()
+
+    def fill(index: int) -> None:
+        if index not in built:
+            built.add(index)
+            holders[index].objects = [_build(pages[index], link, True)]
+
+    def fill_after_sending(index: int) -> None:
+        # The build takes seconds on the event loop: the loading indicator must reach the
+        # browser first, so the build runs in a later callback of the session.
+        doc = pn.state.curdoc
+        if doc is None or doc.session_context is None:
+            fill(index)
+            return
+
+        def later() -> None:
+            with set_curdoc(doc):
+                fill(index)
+
+        doc.add_next_tick_callback(later)
 
     def on_tab(event) -> None:
         link.active_lab = slugs[event.new]
+        fill_after_sending(event.new)
 
     tabs.param.watch(on_tab, "active")
+    # The shown tab once the browser has drawn the shell (at once outside a server).
+    pn.state.onload(lambda: fill_after_sending(tabs.active))
     return pn.Column(_header(), tabs, link.link, sizing_mode="stretch_width", margin=0)
 
 
