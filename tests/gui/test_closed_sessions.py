@@ -116,3 +116,31 @@ def test_the_server_looks_for_closed_sessions_as_configured():
         assert server._tornado._unused_session_lifetime_milliseconds == UNUSED_SESSION_LIFETIME_MS
     finally:
         server.stop()
+
+
+def test_closing_tabs_does_not_flood_the_log():
+    # Bokeh and Panel each warn once per message to a tab that just closed (a class closing
+    # its tabs: hundreds of lines); the log keeps one summary a minute instead.
+    import logging
+
+    from vdlab.gui.app import CLOSED_TAB_LOGGERS, configure_logging
+
+    class Keep(logging.Handler):
+        def __init__(self):
+            super().__init__()
+            self.messages = []
+
+        def emit(self, record):
+            self.messages.append(record.getMessage())
+
+    configure_logging()  # replaces the root's handlers, so the capture comes after it
+    kept = Keep()
+    logging.getLogger().addHandler(kept)
+    try:
+        for name in CLOSED_TAB_LOGGERS:
+            for _ in range(50):
+                logging.getLogger(name).warning("Failed sending message as connection was closed")
+        logging.getLogger("panel.io.document").warning("another warning")
+    finally:
+        logging.getLogger().removeHandler(kept)
+    assert kept.messages == ["another warning"]

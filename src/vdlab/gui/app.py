@@ -265,6 +265,10 @@ def release_memory() -> None:
 
 
 # ------------------------------------------------------------------ logging
+CLOSED_TAB_LOGGERS = ("bokeh.server.views.ws", "panel.io.document")
+"""The loggers that warn once per message sent to a tab that just closed."""
+
+
 class _ClosedConnectionFilter(logging.Filter):
     """Bokeh warns once per message sent to a tab that just closed; a class closing its
     tabs floods the log. The warnings are counted and summarised once a minute."""
@@ -301,7 +305,13 @@ def configure_logging(level: int = logging.INFO) -> None:
     panel_logger.handlers.clear()
     panel_logger.propagate = True
     panel_logger.setLevel(logging.WARNING)
-    logging.getLogger("bokeh.server.views.ws").addFilter(_ClosedConnectionFilter())
+    # Both Bokeh's websocket handler and Panel's message writer warn about a closed tab.
+    closed_tabs = _ClosedConnectionFilter()
+    for name in CLOSED_TAB_LOGGERS:
+        logger_of = logging.getLogger(name)
+        for old in [f for f in logger_of.filters if isinstance(f, _ClosedConnectionFilter)]:
+            logger_of.removeFilter(old)
+        logger_of.addFilter(closed_tabs)
 
 
 # -------------------------------------------------------------------- serve
