@@ -101,3 +101,36 @@ def test_a_bad_extra_origin_and_a_data_folder_beside_a_session_file_are_refused(
     status = cli_main(["report", str(session), "--out", "-", "--data-dir", str(tmp_path)])
     err = capsys.readouterr().err
     assert status == 2 and "--data-dir" in err and "session id only" in err
+
+
+def test_several_server_processes_save_sessions_and_stop_together():
+    # --num-procs forks the server after the port is bound: each process must open its own
+    # session store (a fork has no writer thread: nothing was saved), and a SIGTERM to the
+    # first must stop them all (orphans kept serving the port).
+    import sqlite3
+    import time
+
+    import panel.models  # noqa: F401 - the client must know the page's model classes
+    from bokeh.client import pull_session
+
+    import vdlab.gui.browser_link  # noqa: F401
+    import vdlab.gui.widgets  # noqa: F401
+    from conftest import start_gui_server, stop_gui_server
+
+    server = start_gui_server(["--num-procs", "2", "--workers", "1"])
+    database = server.data_dir / "sessions.sqlite3"
+    try:
+        for _ in range(4):  # the connections spread over both processes
+            pull_session(url=server.page_url("cornering")).close()
+        deadline = time.monotonic() + 120.0  # generous: each page's first run is saved
+        saved = 0
+        while saved == 0 and time.monotonic() < deadline:
+            with sqlite3.connect(database) as connection:
+                saved = connection.execute("SELECT COUNT(*) FROM sessions").fetchone()[0]
+            time.sleep(0.5)
+        assert saved >= 1
+    finally:
+        output = stop_gui_server(server, remove_data=False)  # waits for every process's output
+    assert "Starting 2 processes" in output
+    with sqlite3.connect(database) as connection:
+        assert connection.execute("SELECT COUNT(*) FROM sessions").fetchone()[0] >= 1

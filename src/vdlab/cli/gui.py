@@ -9,6 +9,7 @@ worker processes (``--workers``); ``--num-procs`` starts several server processe
 
 from __future__ import annotations
 
+import os
 import re
 import socket
 
@@ -165,6 +166,17 @@ def _open_store(args):
         ) from None
 
 
+def _stop_with_parent() -> None:
+    """In a forked server process: receive SIGTERM when the parent ends (Linux)."""
+    import ctypes
+    import signal
+
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
 _ORIGIN = re.compile(r"^(\*|[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?)(:(\d{1,5}|\*))?$")
 
 
@@ -223,6 +235,10 @@ def run(args) -> int:
     # A terminated server (a service manager, a test) stops its workers and writes the
     # queued saves, as Ctrl+C does.
     signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(0))
+    if num_procs > 1:
+        # The forked server processes stop with the first one: its SIGTERM ends only
+        # itself (Tornado keeps their ids to itself), and orphans would keep the port.
+        os.register_at_fork(after_in_child=_stop_with_parent)
     try:
         serve(
             host=host,
@@ -243,5 +259,8 @@ def run(args) -> int:
     finally:
         close_shared_runner()
         if store is not None:
+            from vdlab.gui.store import close_process_stores
+
+            close_process_stores()  # a forked server process's own store
             store.close()
     return 0

@@ -31,7 +31,7 @@ from vdlab import __version__
 from vdlab.gui.browser_link import BrowserLink, configure_document
 from vdlab.gui.pages import PAGES, PageEntry
 from vdlab.gui.session import PageContext, first_values
-from vdlab.gui.store import COOKIE_NAME, new_browser_id, valid_browser_id
+from vdlab.gui.store import COOKIE_NAME, for_this_process, new_browser_id, valid_browser_id
 from vdlab.gui.style import ERROR_COLOUR, FONT_FAMILY, MUTED_COLOUR, PAGE_CSS
 from vdlab.gui.worker import InlineRunner, shared_runner
 
@@ -102,7 +102,8 @@ class _SessionLink:
     def __init__(self, options: ServeOptions):
         self.options = options
         cookie = pn.state.cookies.get(COOKIE_NAME) if pn.state.curdoc else None
-        persist = options.store is not None
+        self.store = for_this_process(options.store)
+        persist = self.store is not None
         self.browser_id = (cookie if valid_browser_id(cookie) else new_browser_id()) if persist \
             else None  # fmt: skip
         self.query = first_values(pn.state.session_args if pn.state.curdoc else {})
@@ -123,7 +124,7 @@ class _SessionLink:
                 text = f"lab={lab}&{text}" if text else f"lab={lab}"
             self.link.query = text
 
-        return PageContext(lab, runner, self.options.store, self.browser_id, query, publish)
+        return PageContext(lab, runner, self.store, self.browser_id, query, publish)
 
 
 def _build(entry: PageEntry, link: _SessionLink, in_shell: bool):

@@ -168,6 +168,8 @@ class SessionStore:
 
     def __init__(self, folder, keep_days: float = KEEP_DAYS):
         self.folder = Path(folder)
+        self.pid = os.getpid()
+        """The process that opened the store (a forked process has no writer thread)."""
         self.folder.mkdir(parents=True, exist_ok=True)
         try:
             os.chmod(self.folder, 0o700)
@@ -320,6 +322,24 @@ class SessionStore:
 
 _STORES: dict[tuple[int, str], SessionStore] = {}
 _STORES_LOCK = threading.Lock()
+
+
+def for_this_process(store: SessionStore | None) -> SessionStore | None:
+    """``store``, or in a server process forked after it was opened (``--num-procs``) the
+    same folder's store of this process: a fork has no writer thread (saves would only
+    queue) and must not share the parent's SQLite connections."""
+    if store is None or store.pid == os.getpid():
+        return store
+    return store_at(store.folder)
+
+
+def close_process_stores() -> None:
+    """Write what is queued and close the stores this process opened with ``store_at``."""
+    with _STORES_LOCK:
+        mine = [key for key in _STORES if key[0] == os.getpid()]
+        stores = [_STORES.pop(key) for key in mine]
+    for store in stores:
+        store.close()
 
 
 def store_at(folder) -> SessionStore:
