@@ -148,3 +148,33 @@ def test_a_tir_upload_drives_both_models_names_a_bad_file_and_survives_a_reload(
     status = page.locator(".vdlab-tyre-file-status").first
     assert "vdlab-example-mf61.tir (MF 6.1)" in status.text_content()
     assert float(shown_values(page)["understeer_gradient"][0]) == with_file
+
+
+def test_at_1366x768_the_history_shows_six_runs_and_a_burst_is_one_row(gui_server, new_page):
+    # A laptop's screen: all six rows of "Last runs" inside the table's box, the last
+    # column (valid) inside the window; ten spinner presses on the speed are one change.
+    page, _ = new_page(gui_server.page_url("cornering"), viewport=(1366, 768))
+    wait_for_run(page, 1)
+    for number, speed in enumerate((21, 22, 23, 24, 25), start=2):
+        set_field(page, "speed", speed)
+        wait_for_run(page, number)
+        page.wait_for_timeout(1600)  # past the history's 1.5 s burst: one row per change
+    assert history_runs(page) == [6, 5, 4, 3, 2, 1]
+    table = page.locator("table.vdlab-history-table").first
+    box = table.locator("xpath=..").bounding_box()  # the block of fixed height that scrolls
+    rows = table.locator("tbody tr")
+    for index in range(rows.count()):
+        row = rows.nth(index).bounding_box()
+        assert row["y"] + row["height"] <= box["y"] + box["height"] + 1  # 1 px: rounding
+    valid = table.locator("th").last
+    assert valid.inner_text().strip() == "valid"
+    header = valid.bounding_box()
+    assert header["x"] + header["width"] <= 1366
+    field = page.locator(".field-speed input").first
+    field.click()
+    for _ in range(10):
+        field.press("ArrowUp")
+    page.get_by_text("V_x 35 m/s").first.wait_for(timeout=60_000)
+    # One new row (the table keeps the six newest); the oldest one shown keeps its label.
+    assert history_runs(page) == [7, 6, 5, 4, 3, 2]
+    assert "first run" not in table.inner_text()
