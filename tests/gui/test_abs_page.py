@@ -156,3 +156,16 @@ def test_reference_switch_and_heat_map_in_the_browser(gui_server, new_page, boke
     gains = bokeh_data(page, "abs-heat-map", "gain")
     # 8 bar locks every wheel without ABS at these loads: ABS saves metres of distance
     assert len(gains) == 6 and all(gain > 1.0 for gain in gains[3:])
+
+
+def test_no_plot_is_squashed(page):
+    # A student saw these plots drawn about 100 px high; each has a height of its own now,
+    # enough for its axis labels and a readable curve (250 px: the smallest the page sets).
+    import panel as pn
+    from bokeh.plotting import figure
+
+    figures = [pane.object for pane in page.layout.select(pn.pane.Bokeh)
+               if isinstance(pane.object, figure)]  # fmt: skip
+    assert figures
+    for fig in figures:
+        assert fig.height is not None and fig.height >= 250, fig.title.text
