@@ -192,3 +192,19 @@ def test_downloads_send_nothing_on_failure(page):
     assert text_download(broken, page.general_error, "cannot export") is None
     assert "cannot export: no good" in page.general_error.object
     assert isinstance(text_download(lambda: "ok", page.general_error, "x"), io.StringIO)
+
+
+def test_time_plots_read_out_values_and_mark_each_models_peak(page):
+    # For Fig. 19 a student compares peaks: hovering gives the values at an instant, and
+    # each model's largest magnitude is marked with its value.
+    from bokeh.models import HoverTool
+
+    for fig in (page.figures.fig_first, page.figures.fig_second):
+        hovers = [tool for tool in fig.tools if isinstance(tool, HoverTool)]
+        assert hovers and any(name == "t" for name, _ in hovers[0].tooltips)
+    output = page.first_output.value
+    for model in ("linear", "nonlinear"):
+        marker = page.figures.peak_sources[("first", model)].data
+        time, value = page.state.peak(model, output)
+        assert list(marker["t"]) == [time] and list(marker["v"]) == [value]
+        assert marker["text"][0]  # the value written beside the marker
