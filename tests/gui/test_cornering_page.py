@@ -4,6 +4,7 @@ text, runs redraw the Bokeh sources, messages sit next to their field."""
 import io
 
 import numpy as np
+import panel as pn
 import pytest
 from page_actions import commit, upload
 
@@ -227,6 +228,20 @@ def test_the_shell_builds_with_every_tab():
     ]
 
 
+def test_a_tab_shows_a_loading_indicator_until_its_page_is_built():
+    options = app_module.ServeOptions(store=None, in_process=True)
+    shell = app_module.create_app(PAGES, options)
+    tabs = shell.objects[1]
+    slugs = [entry.slug for entry in PAGES]
+    abs_tab = tabs.objects[slugs.index("abs")]
+    (loading,) = abs_tab.objects
+    assert 'role="status"' in loading.object and "Loading the ABS lab" in loading.object
+    # The shown tab is built (outside a server at once); a tab is built when first shown.
+    assert not isinstance(tabs.objects[0].objects[0], pn.pane.HTML)
+    tabs.active = slugs.index("abs")
+    assert abs_tab.objects[0] is not loading and "Loading" not in str(abs_tab.objects[0])
+
+
 def test_websocket_origins():
     assert app_module.allowed_origins("127.0.0.1", 5006) == ["127.0.0.1:5006", "localhost:5006"]
     assert "lab.example.org:5006" in app_module.allowed_origins(
@@ -243,3 +258,19 @@ def test_downloads_send_nothing_on_failure(page):
     assert text_download(broken, page.general_error, "cannot export") is None
     assert "cannot export: no good" in page.general_error.object
     assert isinstance(text_download(lambda: "ok", page.general_error, "x"), io.StringIO)
+
+
+def test_time_plots_read_out_values_and_mark_each_models_peak(page):
+    # For Fig. 19 a student compares peaks: hovering gives the values at an instant, and
+    # each model's largest magnitude is marked with its value.
+    from bokeh.models import HoverTool
+
+    for fig in (page.figures.fig_first, page.figures.fig_second):
+        hovers = [tool for tool in fig.tools if isinstance(tool, HoverTool)]
+        assert hovers and any(name == "t" for name, _ in hovers[0].tooltips)
+    output = page.first_output.value
+    for model in ("linear", "nonlinear"):
+        marker = page.figures.peak_sources[("first", model)].data
+        time, value = page.state.peak(model, output)
+        assert list(marker["t"]) == [time] and list(marker["v"]) == [value]
+        assert marker["text"][0]  # the value written beside the marker

@@ -25,12 +25,13 @@ from dataclasses import dataclass
 import panel as pn
 from bokeh.core.validation import silence
 from bokeh.core.validation.warnings import FIXED_SIZING_MODE
+from panel.io.state import set_curdoc
 
 from vdlab import __version__
 from vdlab.gui.browser_link import BrowserLink, configure_document
 from vdlab.gui.pages import PAGES, PageEntry
 from vdlab.gui.session import PageContext, first_values
-from vdlab.gui.store import COOKIE_NAME, new_browser_id, valid_browser_id
+from vdlab.gui.store import COOKIE_NAME, for_this_process, new_browser_id, valid_browser_id
 from vdlab.gui.style import ERROR_COLOUR, FONT_FAMILY, MUTED_COLOUR, PAGE_CSS
 from vdlab.gui.worker import InlineRunner, shared_runner
 
@@ -50,6 +51,9 @@ encoded (about 6.7 MiB); the pages refuse a larger file in the browser already."
 UNUSED_SESSION_LIFETIME_MS = 15_000
 """How long the server keeps a session whose browser went away [ms] (its saved state stays
 in the store; this only frees the server's memory)."""
+
+UNUSED_SESSION_CHECK_MS = 2_000
+"""How often the server looks for sessions to drop [ms]."""
 
 
 @dataclass
@@ -98,7 +102,8 @@ class _SessionLink:
     def __init__(self, options: ServeOptions):
         self.options = options
         cookie = pn.state.cookies.get(COOKIE_NAME) if pn.state.curdoc else None
-        persist = options.store is not None
+        self.store = for_this_process(options.store)
+        persist = self.store is not None
         self.browser_id = (cookie if valid_browser_id(cookie) else new_browser_id()) if persist \
             else None  # fmt: skip
         self.query = first_values(pn.state.session_args if pn.state.curdoc else {})
@@ -119,7 +124,7 @@ class _SessionLink:
                 text = f"lab={lab}&{text}" if text else f"lab={lab}"
             self.link.query = text
 
-        return PageContext(lab, runner, self.options.store, self.browser_id, query, publish)
+        return PageContext(lab, runner, self.store, self.browser_id, query, publish)
 
 
 def _build(entry: PageEntry, link: _SessionLink, in_shell: bool):
@@ -128,6 +133,22 @@ def _build(entry: PageEntry, link: _SessionLink, in_shell: bool):
     except Exception as error:  # noqa: BLE001 - the other pages must keep working
         logger.exception("page %s failed to build", entry.slug)
         return _failed_page(entry, error)
+
+
+def _loading_pane(title: str) -> pn.pane.HTML:
+    """What a tab shows while its page is built (2-4 s for the ABS and tyre labs): a
+    turning ring and the lab's name. The style sits in the pane itself: the page-wide
+    stylesheet does not reach into a pane's shadow root."""
+    text = (
+        "<style>@keyframes vdlab-turn{to{transform:rotate(360deg)}}"
+        ".vdlab-ring{display:inline-block;width:18px;height:18px;margin-right:10px;"
+        "vertical-align:middle;border:3px solid #C8CCD0;border-top-color:#1A3A5F;"
+        "border-radius:50%;animation:vdlab-turn 0.9s linear infinite}</style>"
+        f'<div class="vdlab-loading" role="status" style="font-family:{FONT_FAMILY};'
+        f'font-size:16px;color:{MUTED_COLOUR};padding:40px 20px">'
+        f'<span class="vdlab-ring"></span>Loading the {html.escape(title)}…</div>'
+    )
+    return pn.pane.HTML(text, sizing_mode="stretch_width", margin=0)
 
 
 def create_app(pages=PAGES, options: ServeOptions | None = None) -> pn.viewable.Viewable:
@@ -140,20 +161,43 @@ def create_app(pages=PAGES, options: ServeOptions | None = None) -> pn.viewable.
     pn.config.global_css = [PAGE_CSS]
     link = _SessionLink(options or _OPTIONS)
     tabs = pn.Tabs(dynamic=True, sizing_mode="stretch_width", margin=(0, 8))
+    holders = []
     for entry in pages:
-        content = pn.panel(
-            lambda entry=entry: _build(entry, link, True), defer_load=True,
-            loading_indicator=True, sizing_mode="stretch_width", min_height=400,
-        )  # fmt: skip
-        tabs.append((entry.title, content))
+        holder = pn.Column(_loading_pane(entry.title), sizing_mode="stretch_width",
+                           min_height=400, margin=0)  # fmt: skip
+        holders.append(holder)
+        tabs.append((entry.title, holder))
     slugs = [entry.slug for entry in pages]
     if link.active_lab in slugs:
         tabs.active = slugs.index(link.active_lab)
+    built: set[int] = set()
+
+    def fill(index: int) -> None:
+        if index not in built:
+            built.add(index)
+            holders[index].objects = [_build(pages[index], link, True)]
+
+    def fill_after_sending(index: int) -> None:
+        # The build takes seconds on the event loop: the loading indicator must reach the
+        # browser first, so the build runs in a later callback of the session.
+        doc = pn.state.curdoc
+        if doc is None or doc.session_context is None:
+            fill(index)
+            return
+
+        def later() -> None:
+            with set_curdoc(doc):
+                fill(index)
+
+        doc.add_next_tick_callback(later)
 
     def on_tab(event) -> None:
         link.active_lab = slugs[event.new]
+        fill_after_sending(event.new)
 
     tabs.param.watch(on_tab, "active")
+    # The shown tab once the browser has drawn the shell (at once outside a server).
+    pn.state.onload(lambda: fill_after_sending(tabs.active))
     return pn.Column(_header(), tabs, link.link, sizing_mode="stretch_width", margin=0)
 
 
@@ -222,6 +266,10 @@ def release_memory() -> None:
 
 
 # ------------------------------------------------------------------ logging
+CLOSED_TAB_LOGGERS = ("bokeh.server.views.ws", "panel.io.document")
+"""The loggers that warn once per message sent to a tab that just closed."""
+
+
 class _ClosedConnectionFilter(logging.Filter):
     """Bokeh warns once per message sent to a tab that just closed; a class closing its
     tabs floods the log. The warnings are counted and summarised once a minute."""
@@ -258,7 +306,13 @@ def configure_logging(level: int = logging.INFO) -> None:
     panel_logger.handlers.clear()
     panel_logger.propagate = True
     panel_logger.setLevel(logging.WARNING)
-    logging.getLogger("bokeh.server.views.ws").addFilter(_ClosedConnectionFilter())
+    # Both Bokeh's websocket handler and Panel's message writer warn about a closed tab.
+    closed_tabs = _ClosedConnectionFilter()
+    for name in CLOSED_TAB_LOGGERS:
+        logger_of = logging.getLogger(name)
+        for old in [f for f in logger_of.filters if isinstance(f, _ClosedConnectionFilter)]:
+            logger_of.removeFilter(old)
+        logger_of.addFilter(closed_tabs)
 
 
 # -------------------------------------------------------------------- serve
@@ -311,6 +365,7 @@ def serve(
     store=None,
     num_procs: int = 1,
     in_process: bool = False,
+    session_lifetime_ms: int = UNUSED_SESSION_LIFETIME_MS,
 ):
     """Start the app's server (blocks unless ``threaded``); returns the server object.
 
@@ -333,6 +388,8 @@ def serve(
         Server processes (forked after the port is bound; each has its own workers).
     in_process : bool
         Run the labs in the server's thread instead of worker processes.
+    session_lifetime_ms : int
+        How long a session whose browser went away is kept [ms] (its saved state stays).
     """
     global _OPTIONS
     _OPTIONS = ServeOptions(store=store, in_process=in_process)
@@ -349,8 +406,10 @@ def serve(
         title="vdlab",
         websocket_origin=origins,
         websocket_max_message_size=UPLOAD_MESSAGE_LIMIT,
-        check_unused_sessions=2_000,
-        unused_session_lifetime=UNUSED_SESSION_LIFETIME_MS,
+        # Bokeh's own names: ``check_unused_sessions`` (the command line's) would be taken
+        # as a Tornado setting and ignored, leaving Bokeh's 17 s check.
+        check_unused_sessions_milliseconds=min(UNUSED_SESSION_CHECK_MS, session_lifetime_ms),
+        unused_session_lifetime_milliseconds=session_lifetime_ms,
         num_procs=num_procs,
         verbose=False,
     )
