@@ -89,15 +89,17 @@ def _open_and_close(url: str) -> None:
 
 def test_a_closed_session_is_collected(served_cornering):
     url, built = served_cornering
-    _open_and_close(url)
-    _open_and_close(url)
-    assert len(built) == 2
+    for _ in range(3):
+        _open_and_close(url)
+    assert len(built) == 3
     for session in built:
         assert _collected(session["page"]), "a closed session's page object stays in memory"
         assert _collected(session["layout"]), "a closed session's layout stays in memory"
-    # The second document: Panel's one busy-indicator timer keeps the context (and so the
-    # document) of the session it was started in, emptied; no other session is held.
-    assert _collected(built[1]["document"]), "a closed session's document stays in memory"
+    # Panel's one busy-indicator timer keeps the context (and so the emptied document) of
+    # the session it was last started in, which depends on timing (and on the tests this
+    # process ran before): at most that one document may stay.
+    kept = [session for session in built if not _collected(session["document"], timeout=20.0)]
+    assert len(kept) <= 1, f"{len(kept)} closed sessions' documents stay in memory"
 
 
 def test_the_server_looks_for_closed_sessions_as_configured():

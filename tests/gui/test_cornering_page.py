@@ -269,8 +269,9 @@ def test_time_plots_read_out_values_and_mark_each_models_peak(page):
         hovers = [tool for tool in fig.tools if isinstance(tool, HoverTool)]
         assert hovers and any(name == "t" for name, _ in hovers[0].tooltips)
     output = page.first_output.value
-    for model in ("linear", "nonlinear"):
-        marker = page.figures.peak_sources[("first", model)].data
+    markers = page.figures.peak_sources["first"].data  # one row per shown model, in order
+    for row, model in enumerate(("linear", "nonlinear")):
         time, value = page.state.peak(model, output)
-        assert list(marker["t"]) == [time] and list(marker["v"]) == [value]
-        assert marker["text"][0]  # the value written beside the marker
+        assert (markers["t"][row], markers["v"][row]) == (time, value)
+        label = page.figures.peak_labels[("first", model)]
+        assert label.visible and label.text.endswith(f"at {time:.3g} s")  # its value beside it
