@@ -13,12 +13,12 @@ from vdlab.gui.history import BURST_SECONDS
 
 pytestmark = pytest.mark.browser
 
-TIME_LIMIT = 1.0
+TIME_LIMIT = 0.25
 """Per-run time limit of this module's server [s]. The stopped run, 1,000,001 samples of a
 10 Hz sine (the page's longest run at the cornering lab's highest frequency, both models),
-takes 2.4 s on the quiet 2-core development machine and about 4 s loaded; the page's
-ordinary runs take a few tens of milliseconds, a margin of more than ten for a machine
-shared with other jobs."""
+takes 0.63 s of CPU in one process on the 2-core development machine (at a limit of 1 s it
+finished in time once the models got faster), and longer when loaded; the page's ordinary
+runs take 10-25 ms on the server, a margin of ten for a machine shared with other jobs."""
 
 
 @pytest.fixture(scope="module")
@@ -49,5 +49,6 @@ def test_a_stopped_run_names_its_field_while_another_session_redraws(server, new
     assert shown_run(slow) == 3  # the last good run stays on the page
     set_field(slow, "end_time", 10)  # and the page calculates again
     wait_for_run(slow, 4)
+    time.sleep(BURST_SECONDS + 0.5)  # past the other page's burst window: a new run
     set_field(other, "speed", 24)
     wait_for_run(other, 3)

@@ -5,6 +5,7 @@ their tabs must give the memory back)."""
 from __future__ import annotations
 
 import gc
+import threading
 import time
 import weakref
 
@@ -73,6 +74,25 @@ def _collected(ref, timeout: float = 120.0) -> bool:
 
 
 def _open_and_close(url: str) -> None:
+    # In a thread of its own: bokeh.client runs an event loop of its own, which asyncio
+    # refuses in a thread where one already runs (Playwright's, once a browser test ran in
+    # this test process).
+    failures: list[BaseException] = []
+
+    def client():
+        try:
+            _pull_and_close(url)
+        except BaseException as error:  # noqa: BLE001 - re-raised in the test's thread
+            failures.append(error)
+
+    thread = threading.Thread(target=client)
+    thread.start()
+    thread.join()
+    if failures:
+        raise failures[0]
+
+
+def _pull_and_close(url: str) -> None:
     # The client must know the page's model classes (Panel's and vdlab's own widgets).
     import panel.models  # noqa: F401
     from bokeh.client import pull_session
