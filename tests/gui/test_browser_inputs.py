@@ -102,3 +102,23 @@ def test_the_lab_report_downloads_with_its_figures(gui_server, new_page):
     text = open(download.path(), encoding="utf-8").read()
     assert text.startswith("<!DOCTYPE html>") and "data:image/png;base64," in text
     assert text.count('data-run="') >= 2 and "Understeer gradient K" in text
+
+
+@pytest.mark.parametrize("slug", ["abs", "tyre"])
+def test_the_status_line_wraps_inside_the_sidebar_at_1366x768(gui_server, new_page, slug,
+                                                              tmp_path):  # fmt: skip
+    # The status line sat in a one-line box that does not wrap: in these pages' sidebar
+    # its text ran past the sidebar's edge and was cut off.
+    page, _ = new_page(gui_server.page_url(slug), viewport=(1366, 768))
+    wait_for_run(page, 1)
+    status = page.locator(".vdlab-status").first
+    box = status.evaluate(
+        "element => { const root = element.shadowRoot || element;"
+        " const text = root.querySelector('span[data-run]').parentElement;"
+        " return [text.scrollWidth, text.clientWidth, getComputedStyle(text).whiteSpace]; }"
+    )
+    status.scroll_into_view_if_needed()
+    page.screenshot(path=str(tmp_path / f"{slug}-1366.png"))
+    scroll_width, client_width, white_space = box
+    assert white_space == "normal"
+    assert scroll_width <= client_width, box

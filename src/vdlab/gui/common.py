@@ -68,8 +68,12 @@ class LabPage:
         self.fields: dict[str, NumberField] = {}
         self.errors: dict[str, pn.pane.HTML] = {}
         self.field_boxes: dict[str, pn.Column] = {}
+        # The status line wraps: in the ABS and tyre pages' narrow sidebar one line was
+        # cut off at the sidebar's edge.
         self.status = LiveHTML(styles={"color": MUTED_COLOUR, "font-size": "13px",
-                                       "white-space": "nowrap", "height": "20px"})  # fmt: skip
+                                       "white-space": "normal", "overflow-wrap": "anywhere",
+                                       "min-height": "20px"},
+                               css_classes=["vdlab-status"])  # fmt: skip
         self._build_widgets()
         self._build_figures()
         self._wire()
