@@ -4,10 +4,17 @@ their parameter, a run over its time budget really stopped, the pool still servi
 import math
 import time
 
+import numpy as np
 import pytest
 
 from vdlab.errors import ParameterError, WorkBudgetError
-from vdlab.gui.worker import InlineRunner, RunTimeout, WorkerFailure, WorkerPool
+from vdlab.gui.worker import (
+    RESULT_BUFFER_BYTES,
+    InlineRunner,
+    RunTimeout,
+    WorkerFailure,
+    WorkerPool,
+)
 from vdlab.validation import require_positive
 
 
@@ -21,6 +28,19 @@ def pool():
 
 def test_a_task_returns_its_result(pool):
     assert pool.submit(math.hypot, 3.0, 4.0).result(timeout=60) == 5.0
+
+
+def test_arrays_come_back_whole_and_keep_their_values_after_later_results(pool):
+    # Results' arrays travel through each worker's shared block, which the worker's next
+    # result overwrites: every result must own its arrays. linspace's samples are exact
+    # binary fractions here (k / 2**n), so they compare exactly; the last array is larger
+    # than the block and takes the pipe.
+    sizes = [2**10 + 1, 2**16 + 1, 2**12 + 1, 2**14 + 1, 2**19 + 1]
+    assert sizes[-1] * 8 > RESULT_BUFFER_BYTES
+    results = [pool.submit(np.linspace, 0.0, 1.0, n).result(timeout=60) for n in sizes]
+    for n, values in zip(sizes, results, strict=True):
+        assert values.dtype == np.float64 and values.flags.writeable
+        np.testing.assert_array_equal(values, np.arange(n) / (n - 1))
 
 
 def test_an_input_error_comes_back_with_its_parameter_and_class(pool):

@@ -21,6 +21,7 @@ import itertools
 import logging
 import multiprocessing
 import os
+import pickle
 import queue
 import signal
 import threading
@@ -28,6 +29,7 @@ import time
 import traceback
 from concurrent.futures import Future
 from dataclasses import dataclass
+from multiprocessing import shared_memory
 
 from vdlab.errors import VdlabInputError
 
@@ -47,6 +49,13 @@ PARENT_CHECK_SECONDS = 1.0
 START_TIMEOUT = 300.0
 """Longest a new worker may take to load the models [s] (the first start after an
 install compiles the kernels, tens of seconds on a slow machine)."""
+
+
+RESULT_BUFFER_BYTES = 4 * 1024 * 1024
+"""Size of each worker's shared-memory block for its results' arrays [bytes]: the
+cornering page's default run (both models, 10,001 samples of 13 float32 columns and the
+drawn traces) is about 1.1 MB; a result whose arrays do not fit goes through the pipe.
+Only the pages a result touches use memory."""
 
 
 def default_worker_count() -> int:
@@ -122,10 +131,49 @@ def _exit_with_parent(parent_pid: int) -> None:
             os._exit(0)
 
 
-def _worker_main(connection, warm_up_path: str | None, parent_pid: int | None = None) -> None:
+def _send_result(connection, task_id: int, value, block) -> None:
+    """Send a task's result: its arrays through the shared block when they fit (pickle
+    protocol 5, out-of-band buffers), the rest through the pipe.
+
+    Through the pipe alone a default cornering run's 1.1 MB took 3-5 ms (pickled into
+    one bytes object, written in 64 kB pieces the server reads one by one); copied into
+    shared memory it takes a few tenths of a millisecond.
+    """
+    if block is not None:
+        buffers: list[pickle.PickleBuffer] = []
+        header = pickle.dumps(value, protocol=5, buffer_callback=buffers.append)
+        views = [buffer.raw() for buffer in buffers]
+        if sum(view.nbytes for view in views) <= block.size:
+            sizes, offset = [], 0
+            for view in views:
+                block.buf[offset : offset + view.nbytes] = view
+                offset += view.nbytes
+                sizes.append(view.nbytes)
+            connection.send((task_id, "shared", (header, sizes)))
+            return
+    connection.send((task_id, "value", value))
+
+
+def _read_result(kind: str, payload, block):
+    """The value of a reply of ``kind`` "value" or "shared" (its arrays copied out of
+    the worker's block, which the worker overwrites with its next result)."""
+    if kind == "value":
+        return payload
+    header, sizes = payload
+    buffers, offset = [], 0
+    for size in sizes:
+        buffers.append(bytearray(block.buf[offset : offset + size]))
+        offset += size
+    return pickle.loads(header, buffers=buffers)
+
+
+def _worker_main(connection, warm_up_path: str | None, parent_pid: int | None = None,
+                 block_name: str | None = None) -> None:  # fmt: skip
     """A worker process: load the models, then run tasks until told to stop (or until
-    the server process that started it is gone)."""
+    the server process that started it is gone). ``block_name`` names the shared memory
+    block its results' arrays go through (None: everything through the pipe)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl+C stops the server, which stops us
+    block = shared_memory.SharedMemory(block_name) if block_name else None
     if parent_pid is not None:
         threading.Thread(target=_exit_with_parent, args=(parent_pid,), daemon=True).start()
     if warm_up_path:
@@ -143,11 +191,10 @@ def _worker_main(connection, warm_up_path: str | None, parent_pid: int | None = 
             return
         task_id, function_path, args = message
         try:
-            reply = (task_id, True, _call(function_path, args))
-            connection.send(reply)
+            _send_result(connection, task_id, _call(function_path, args), block)
         except BaseException as error:  # noqa: BLE001 - every failure goes back as data
             try:
-                connection.send((task_id, False, _error_payload(error)))
+                connection.send((task_id, "error", _error_payload(error)))
             except (EOFError, OSError):
                 return
 
@@ -220,6 +267,7 @@ class WorkerPool:
         self._closed = False
         self.restarts = 0
         self._processes: dict[int, multiprocessing.Process] = {}
+        self._blocks: dict[int, shared_memory.SharedMemory] = {}
         self._lock = threading.Lock()
         self._ready = threading.Condition(self._lock)
         self._ready_slots: set[int] = set()
@@ -268,12 +316,19 @@ class WorkerPool:
             process.kill()
         for process in processes:
             process.join(timeout=5)
+        with self._lock:
+            blocks = list(self._blocks.values())
+            self._blocks.clear()
+        for block in blocks:
+            _release(block)
 
     # ------------------------------------------------------------------ workers
     def _start(self, slot: int):
         parent, child = self._context.Pipe()
+        block = self._block(slot)
         process = self._context.Process(
-            target=_worker_main, args=(child, self._warm_up, os.getpid()),
+            target=_worker_main,
+            args=(child, self._warm_up, os.getpid(), block.name if block else None),
             name=f"vdlab-worker-{slot}",
             daemon=True,
         )  # fmt: skip
@@ -289,6 +344,20 @@ class WorkerPool:
             self._ready_slots.add(slot)
             self._ready.notify_all()
         return process, parent
+
+    def _block(self, slot: int):
+        """The slot's shared memory block for results (made once; None if the system has
+        none, then results go through the pipe)."""
+        with self._lock:
+            block = self._blocks.get(slot)
+            if block is None and not self._closed:
+                try:
+                    block = self._blocks[slot] = shared_memory.SharedMemory(
+                        create=True, size=RESULT_BUFFER_BYTES
+                    )
+                except OSError:
+                    logger.warning("no shared memory for worker %d: results use the pipe", slot)
+            return block
 
     def _stop(self, slot: int, process, connection) -> None:
         process.kill()
@@ -351,12 +420,25 @@ class WorkerPool:
             self.restarts += 1
             task.future.set_exception(RunTimeout(task.budget))
             return None, None
-        _, ok, value = reply
-        if ok:
-            task.future.set_result(value)
+        _, kind, payload = reply
+        if kind == "error":
+            task.future.set_exception(_rebuild_error(payload))
+            return process, connection
+        try:
+            value = _read_result(kind, payload, self._blocks.get(slot))
+        except Exception as error:  # noqa: BLE001 - the slot's thread must go on serving
+            task.future.set_exception(WorkerFailure(f"the result could not be read: {error}"))
         else:
-            task.future.set_exception(_rebuild_error(value))
+            task.future.set_result(value)
         return process, connection
+
+
+def _release(block: shared_memory.SharedMemory) -> None:
+    try:
+        block.close()
+        block.unlink()
+    except (OSError, BufferError):
+        pass
 
 
 def warm_up() -> None:
