@@ -54,8 +54,8 @@ install compiles the kernels, tens of seconds on a slow machine)."""
 RESULT_BUFFER_BYTES = 4 * 1024 * 1024
 """Size of each worker's shared-memory block for its results' arrays [bytes]: the
 cornering page's default run (both models, 10,001 samples of 13 float32 columns and the
-drawn traces) is about 1.1 MB; a result whose arrays do not fit goes through the pipe.
-Only the pages a result touches use memory."""
+drawn traces) is about 1.1 MB; a result whose arrays do not fit goes through the pipe
+(0: every result does). Only the pages a result touches use memory."""
 
 
 def default_worker_count() -> int:
@@ -347,7 +347,9 @@ class WorkerPool:
 
     def _block(self, slot: int):
         """The slot's shared memory block for results (made once; None if the system has
-        none, then results go through the pipe)."""
+        none or :data:`RESULT_BUFFER_BYTES` is 0, then results go through the pipe)."""
+        if RESULT_BUFFER_BYTES <= 0:
+            return None
         with self._lock:
             block = self._blocks.get(slot)
             if block is None and not self._closed:
