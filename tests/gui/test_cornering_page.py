@@ -269,8 +269,10 @@ def test_time_plots_read_out_values_and_mark_each_models_peak(page):
         hovers = [tool for tool in fig.tools if isinstance(tool, HoverTool)]
         assert hovers and any(name == "t" for name, _ in hovers[0].tooltips)
     output = page.first_output.value
-    for model in ("linear", "nonlinear"):
-        marker = page.figures.peak_sources[("first", model)].data
+    # Both models' markers share one source per plot (a row per shown model, in this
+    # order); each value is a Label beside its marker.
+    marker = page.figures.peak_sources["first"].data
+    for row, model in enumerate(("linear", "nonlinear")):
         time, value = page.state.peak(model, output)
-        assert list(marker["t"]) == [time] and list(marker["v"]) == [value]
-        assert marker["text"][0]  # the value written beside the marker
+        assert marker["t"][row] == time and marker["v"][row] == value
+        assert page.figures.peak_labels[("first", model)].text
