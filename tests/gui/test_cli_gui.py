@@ -1,10 +1,13 @@
 """The ``vdlab gui`` command line: defaults, port choice and every network or folder input
-refused with one line and exit status 2 (no server is started)."""
+refused with one line and exit status 2 (no server is started), and several server
+processes (`--num-procs`) that save sessions and stop together."""
 
 import socket
 
 import pytest
+from bokeh_clients import open_and_close
 
+from conftest import start_gui_server, stop_gui_server
 from vdlab.cli import gui as gui_cli
 from vdlab.cli.main import build_parser, main
 from vdlab.gui.app import DEFAULT_PORT
@@ -110,18 +113,11 @@ def test_several_server_processes_save_sessions_and_stop_together():
     import sqlite3
     import time
 
-    import panel.models  # noqa: F401 - the client must know the page's model classes
-    from bokeh.client import pull_session
-
-    import vdlab.gui.browser_link  # noqa: F401
-    import vdlab.gui.widgets  # noqa: F401
-    from conftest import start_gui_server, stop_gui_server
-
     server = start_gui_server(["--num-procs", "2", "--workers", "1"])
     database = server.data_dir / "sessions.sqlite3"
     try:
         for _ in range(4):  # the connections spread over both processes
-            pull_session(url=server.page_url("cornering")).close()
+            open_and_close(server.page_url("cornering"))
         deadline = time.monotonic() + 120.0  # generous: each page's first run is saved
         saved = 0
         while saved == 0 and time.monotonic() < deadline:

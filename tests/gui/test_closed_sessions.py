@@ -5,11 +5,11 @@ their tabs must give the memory back)."""
 from __future__ import annotations
 
 import gc
-import threading
 import time
 import weakref
 
 import pytest
+from bokeh_clients import open_and_close
 
 SESSION_LIFETIME_MS = 300
 """How long the test's server keeps a session after its client left [ms] (the app's 15 s
@@ -74,37 +74,10 @@ def _collected(ref, timeout: float = 120.0) -> bool:
 
 
 def _open_and_close(url: str) -> None:
-    # In a thread of its own: bokeh.client runs an event loop of its own, which asyncio
-    # refuses in a thread where one already runs (Playwright's, once a browser test ran in
-    # this test process).
-    failures: list[BaseException] = []
+    def shows_the_page(document):
+        assert document.get_model_by_name("run-nonlinear") is not None
 
-    def client():
-        try:
-            _pull_and_close(url)
-        except BaseException as error:  # noqa: BLE001 - re-raised in the test's thread
-            failures.append(error)
-
-    thread = threading.Thread(target=client)
-    thread.start()
-    thread.join()
-    if failures:
-        raise failures[0]
-
-
-def _pull_and_close(url: str) -> None:
-    # The client must know the page's model classes (Panel's and vdlab's own widgets).
-    import panel.models  # noqa: F401
-    from bokeh.client import pull_session
-
-    import vdlab.gui.browser_link  # noqa: F401
-    import vdlab.gui.widgets  # noqa: F401
-
-    session = pull_session(url=url)
-    try:
-        assert session.document.get_model_by_name("run-nonlinear") is not None
-    finally:
-        session.close()
+    open_and_close(url, shows_the_page)
 
 
 def test_a_closed_session_is_collected(served_cornering):
