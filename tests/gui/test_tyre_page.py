@@ -6,7 +6,7 @@ from urllib.parse import urlparse
 
 import numpy as np
 import pytest
-from page_actions import commit, upload
+from page_actions import assert_no_plot_is_squashed, commit, upload
 
 from vdlab.gui import pages
 from vdlab.gui.tyre_page import TyrePage, create_page
@@ -111,13 +111,4 @@ def test_tyre_page_renders_in_the_browser(gui_server, new_page, bokeh_data):
 
 
 def test_no_plot_is_squashed(page):
-    # A student saw these plots drawn about 100 px high; each has a height of its own now,
-    # enough for its axis labels and a readable curve (250 px: the smallest the page sets).
-    import panel as pn
-    from bokeh.plotting import figure
-
-    figures = [pane.object for pane in page.layout.select(pn.pane.Bokeh)
-               if isinstance(pane.object, figure)]  # fmt: skip
-    assert figures
-    for fig in figures:
-        assert fig.height is not None and fig.height >= 250, fig.title.text
+    assert_no_plot_is_squashed(page.layout)
