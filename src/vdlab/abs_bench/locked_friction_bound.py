@@ -14,9 +14,9 @@ than locked wheels, by up to
     allowance = (Σ μ_locked F_z + drag) / (ε_min Σ μ_peak F_z + drag)   (at least 1).
 
 Of the shipped surfaces with a friction peak only ``magic-formula-dry`` (μ_locked /
-μ_peak = 0.915, allowance 1.14) is such a surface (``ice``, flat, has no peak to regulate
-to: its allowance is the whole 1/ε_min); on every other one the allowance is 1 and ABS on must beat the
-locked wheels outright. The envelope (:mod:`vdlab.abs_bench.envelope`) compares ABS on with
+μ_peak = 0.915, allowance 1.14) is such a surface (``ice``, flat, has no peak to
+regulate to: its allowance is the whole 1/ε_min); on every other one the allowance is 1
+and ABS on must beat the locked wheels outright. The envelope (:mod:`vdlab.abs_bench.envelope`) compares ABS on with
 ABS off times this allowance (times the select-low one,
 :mod:`vdlab.abs_bench.select_low_bound`: a select-low ECU at 0.80 of its own bound against
 locked wheels): there physics, not the ECU, favours locked wheels.
@@ -25,6 +25,7 @@ locked wheels): there physics, not the ECU, favours locked wheels.
 from __future__ import annotations
 
 from vdlab.abs_bench.parameters import RigParameters
+from vdlab.abs_bench.select_low_bound import largest_drag_force
 
 MINIMUM_EPSILON = 0.80
 """The adhesion utilisation the envelope requires wherever ABS off locks [-] (stricter
@@ -40,10 +41,7 @@ def locked_friction_allowance(rig: RigParameters) -> float:
     frictions = rig.wheel_frictions()
     peak = sum(c.peak()[1] * w.vertical_load for c, w in zip(frictions, rig.wheels, strict=True))
     locked = sum(c.locked() * w.vertical_load for c, w in zip(frictions, rig.wheels, strict=True))
-    # the largest drag over the stop (viscous drag is largest at v0), as select_low_bound
-    drag = (rig.drag_torque + rig.drag_damping * rig.initial_speed / rig.drum_radius) / (
-        rig.drum_radius
-    )
+    drag = largest_drag_force(rig)
     return max(1.0, (locked + drag) / (MINIMUM_EPSILON * peak + drag))
 
 

@@ -62,6 +62,14 @@ def _equal_wheels(first, second) -> bool:
     )  # fmt: skip
 
 
+def largest_drag_force(rig: RigParameters) -> float:
+    """The drums' largest drag over a stop, as a force at the drum surface [N]: the
+    viscous part is largest at the initial speed."""
+    return (rig.drag_torque + rig.drag_damping * rig.initial_speed / rig.drum_radius) / (
+        rig.drum_radius
+    )
+
+
 def select_low_bound(rig: RigParameters) -> SelectLowBound:
     """The bounds of :class:`SelectLowBound` for ``rig``'s loads, surfaces and select
     modes (MA by ``ecu.rear_select``, MB and MC by ``ecu.select``).
@@ -71,10 +79,7 @@ def select_low_bound(rig: RigParameters) -> SelectLowBound:
     """
     peaks = [curve.peak()[1] * w.vertical_load
              for curve, w in zip(rig.wheel_frictions(), rig.wheels, strict=True)]  # fmt: skip
-    # the largest drag over the stop: viscous drag is largest at v0
-    drag = (rig.drag_torque + rig.drag_damping * rig.initial_speed / rig.drum_radius) / (
-        rig.drum_radius
-    )
+    drag = largest_drag_force(rig)
     selects = (rig.ecu.rear_select, rig.ecu.select, rig.ecu.select)  # MA, MB, MC
     ideal = drag + sum(peaks)
     select = drag
@@ -90,4 +95,4 @@ def select_low_bound(rig: RigParameters) -> SelectLowBound:
     )
 
 
-__all__ = ["SelectLowBound", "select_low_bound"]
+__all__ = ["SelectLowBound", "largest_drag_force", "select_low_bound"]

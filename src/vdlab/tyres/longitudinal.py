@@ -17,6 +17,7 @@ handed to them as ``(kind code, coefficient array)`` by :meth:`FrictionCurve.pac
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -199,21 +200,20 @@ class FrictionCurve:
 
     def peak(self) -> tuple[float, float]:
         """``(slip at the peak [-], μ_max [-])`` found on a fine grid over [0, 1]."""
-        key = (self.model, self.coefficients)
-        if key not in _PEAKS:
-            grid = np.linspace(0.0, 1.0, 20001)
-            values = self.friction(grid)
-            index = int(np.argmax(values))
-            _PEAKS[key] = (float(grid[index]), float(values[index]))
-        return _PEAKS[key]
+        return _peak(_KIND_CODES[self.model], self.coefficients)
 
     def locked(self) -> float:
         """Friction coefficient of a locked wheel, μ(1) [-]."""
         return float(self.friction(1.0))
 
 
-_PEAKS: dict = {}
-"""Peaks already found, by (model, coefficients): an envelope asks for them per point."""
+# An envelope asks for the peaks of its surfaces at every point.
+@functools.lru_cache(maxsize=256)
+def _peak(kind: int, coefficients: tuple) -> tuple[float, float]:
+    grid = np.linspace(0.0, 1.0, 20001)
+    values = friction_values(kind, np.asarray(coefficients, dtype=np.float64), grid)
+    index = int(np.argmax(values))
+    return float(grid[index]), float(values[index])
 
 
 def _check_table(values):
