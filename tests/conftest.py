@@ -39,7 +39,12 @@ def pytest_configure(config):
     import os
     import subprocess
     import sys
+    import tempfile
     from pathlib import Path
+
+    # The tests' vdlab commands never reach a daemon the developer started
+    # (tests/cli/test_resident.py starts its own, in folders of its own).
+    os.environ["VDLAB_RUNTIME_DIR"] = tempfile.mkdtemp(prefix="vdlab-test-run-")
 
     script = Path(__file__).with_name("warm_kernels.py")
     env = {k: v for k, v in os.environ.items() if not k.startswith("COV_CORE")}

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pytest
 
+from vdlab.cli import resident
 from vdlab.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -76,12 +77,19 @@ def page_cases():
 @pytest.mark.parametrize("page", list(page_cases()))
 def test_the_page_runs_as_printed(page, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
+    # The lines run here, their output captured; a daemon's run would write to this
+    # process's own standard output instead. 'vdlab daemon start/stop' still run.
+    monkeypatch.setenv(resident.DISABLE_VARIABLE, "1")
     text = (ROOT / page).read_text(encoding="utf-8")
-    for line in command_lines(text):
-        if line.split()[line.split().index("vdlab") + 1] in SERVES:
-            continue
-        status, _ = run_line(line)
-        assert status == 0, f"{page}: {line}"
+    try:
+        for line in command_lines(text):
+            if line.split()[line.split().index("vdlab") + 1] in SERVES:
+                continue
+            status, _ = run_line(line)
+            assert status == 0, f"{page}: {line}"
+    finally:  # a page that starts a daemon and fails before stopping it
+        with contextlib.suppress(OSError):
+            resident.control("stop")
     for number, block in enumerate(blocks(text, "python")):
         exec(compile(block, f"{page}, Python block {number + 1}", "exec"), {})
 

@@ -4,7 +4,8 @@ Each command lives in its own module exposing ``add_parser(subparsers)``, which
 registers the sub-command and sets ``handler`` (a function of the parsed arguments
 returning an exit status) as its default. Only the module of the command being run is
 imported, so ``vdlab --help`` and each command start without loading the other labs.
-Bad input is reported as one line on stderr with exit status 2 and no traceback; with
+With ``vdlab daemon start``, commands run in a warm resident process instead
+(:mod:`vdlab.cli.resident`). Bad input is reported as one line on stderr with exit status 2 and no traceback; with
 ``--json`` that line is a JSON object ``{"error": {"parameter", "value", "message"}}``.
 """
 
@@ -16,7 +17,7 @@ import sys
 import warnings
 
 from vdlab import __version__
-from vdlab.cli import _common
+from vdlab.cli import _common, resident
 from vdlab.cli.compile_notice import announce_first_compile
 from vdlab.errors import VdlabInputError
 
@@ -42,6 +43,10 @@ COMMANDS = {
         "many runs of any lab from a CSV or TOML file into one table (in-process or Dask)",
     ),
     "presets": ("vdlab.cli.presets", "list the shipped presets of every lab"),
+    "daemon": (
+        "vdlab.cli.daemon",
+        "keep a warm vdlab in the background so that commands start fast",
+    ),
     "gui": ("vdlab.cli.gui", "start the web app (all three labs) in the browser"),
     "report": ("vdlab.cli.report", "write the lab report of a saved web-app session (HTML)"),
 }
@@ -112,6 +117,10 @@ def _one_line_warnings(prefix: str):
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
+    if resident.may_delegate(argv):
+        status = resident.delegate(argv)
+        if status is not None:
+            return status
     _common.JSON_ERRORS = "--json" in argv
     command = _command_in(argv)
     parser = build_parser(command, lazy=True)

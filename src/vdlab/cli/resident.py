@@ -1,0 +1,315 @@
+"""The CLI's resident process, client side: hand a command to a warm ``vdlab daemon``.
+
+A fresh ``vdlab cornering`` spends about a second before its first step: importing numba
+(about 0.3 s over numpy) and numba's set-up of its typing and lowering registries at the
+first call of a cached kernel (about 0.45 s, with ``scipy.linalg`` for its BLAS check),
+then the cache loads. None of it depends on the command. ``vdlab daemon start`` pays it
+once: a background process imports the labs, loads every default command's kernels, and
+waits on a Unix socket. Each later ``vdlab`` command (this module, standard library only)
+connects, passes its arguments, working folder, environment and its standard input,
+output and error (the file descriptors themselves, ``SCM_RIGHTS``), and the daemon forks
+a child that runs the command exactly as the command line would, writing straight to the
+caller's terminal, pipe or file. The client forwards Ctrl-C and ``kill`` to that child and
+exits with its status.
+
+The client runs the command itself, as before, when there is no daemon, when the daemon
+declines (vdlab's files changed since it started, or the caller's ``NUMBA_*``/``PYTHON*``
+environment or warning options differ from the daemon's), on platforms without ``fork``
+and descriptor passing (Windows), for ``vdlab gui`` and ``vdlab daemon``, and when
+``VDLAB_NO_DAEMON`` is set. The socket lives in a folder only its user can open
+(:func:`runtime_dir`); the daemon also checks the caller's user id.
+
+The wire format is frames of a 4-byte big-endian length and a JSON object.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import stat
+import struct
+import sys
+from pathlib import Path
+
+NOT_DELEGATED = frozenset({"gui", "daemon"})
+"""Commands that always run in the calling process: the web app is a long-lived server of
+its own, and ``daemon`` manages the resident process."""
+
+DISABLE_VARIABLE = "VDLAB_NO_DAEMON"
+"""Set (to anything but empty) to run every command in its own process."""
+
+RUNTIME_VARIABLE = "VDLAB_RUNTIME_DIR"
+"""Overrides the folder of the daemon's socket and log (:func:`runtime_dir`)."""
+
+REPLY_TIMEOUT = 10.0
+"""How long the client waits for the daemon's first reply [s]. The daemon answers at once
+(it forks and the child reports its pid before running); a daemon that does not is
+treated as absent, and the command runs in the calling process. If the child starts
+after the client gave up, its first message fails on the closed socket and it runs
+nothing, so a command never runs twice."""
+
+FORWARDED_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP", "SIGQUIT")
+
+IN_DAEMON = False
+"""True in the daemon and its children (:mod:`vdlab.cli.resident_server`), which never
+delegate."""
+
+_HEADER = struct.Struct(">I")
+
+
+def available() -> bool:
+    """Whether this platform can pass file descriptors to a forked process (Linux, macOS)."""
+    return hasattr(os, "fork") and hasattr(socket, "AF_UNIX") and hasattr(socket, "send_fds")
+
+
+def runtime_dir() -> Path:
+    """The folder of the daemon's socket and log: ``$VDLAB_RUNTIME_DIR``, else
+    ``$XDG_RUNTIME_DIR/vdlab``, else ``<temp>/vdlab-<uid>``."""
+    explicit = os.environ.get(RUNTIME_VARIABLE)
+    if explicit:
+        return Path(explicit)
+    xdg = os.environ.get("XDG_RUNTIME_DIR")
+    if xdg:
+        return Path(xdg) / "vdlab"
+    import tempfile
+
+    return Path(tempfile.gettempdir()) / f"vdlab-{os.getuid()}"
+
+
+def private_folder_problem(folder: Path) -> str | None:
+    """Why ``folder`` cannot hold the socket (not a folder, another user's, or open to
+    others), or None when it is this user's alone."""
+    try:
+        info = folder.lstat()
+    except FileNotFoundError:
+        return f"{folder} does not exist"
+    if not stat.S_ISDIR(info.st_mode):
+        return f"{folder} is not a folder"
+    if info.st_uid != os.getuid():
+        return f"{folder} belongs to another user (uid {info.st_uid})"
+    if info.st_mode & 0o077:
+        return f"{folder} is open to other users (mode {stat.S_IMODE(info.st_mode):o}; 700 needed)"
+    return None
+
+
+def environment_key() -> str:
+    """A short name for this Python and this vdlab: one daemon serves one environment."""
+    import hashlib
+
+    import vdlab
+
+    identity = "\0".join(
+        [
+            os.path.realpath(sys.prefix),  # the environment, however its python is named
+            os.path.dirname(os.path.abspath(vdlab.__file__)),
+            vdlab.__version__,
+            f"{sys.version_info[:3]}",
+        ]
+    )
+    return hashlib.sha256(identity.encode()).hexdigest()[:12]
+
+
+def socket_path(folder: Path | None = None) -> Path:
+    """The daemon's socket for this environment."""
+    return (runtime_dir() if folder is None else folder) / f"cli-{environment_key()}.sock"
+
+
+def log_path(folder: Path | None = None) -> Path:
+    """The daemon's log for this environment."""
+    return socket_path(folder).with_suffix(".log")
+
+
+def interpreter_settings() -> dict:
+    """What a process fixes when it starts and a forked child cannot change: the
+    ``NUMBA_*`` and ``PYTHON*`` variables and Python's ``-W`` options."""
+    variables = {
+        name: value
+        for name, value in os.environ.items()
+        if name.startswith(("NUMBA_", "PYTHON")) and name != "PYTHONUNBUFFERED"
+    }
+    return {"variables": variables, "warnoptions": list(sys.warnoptions)}
+
+
+def send_frame(connection: socket.socket, message: dict, fds: list[int] | None = None) -> None:
+    """Send one frame (and, with ``fds``, those file descriptors along with it)."""
+    data = json.dumps(message).encode()
+    frame = _HEADER.pack(len(data)) + data
+    if fds:
+        sent = socket.send_fds(connection, [frame], fds)
+        if sent < len(frame):
+            connection.sendall(frame[sent:])
+    else:
+        connection.sendall(frame)
+
+
+def receive_frame(connection: socket.socket, max_fds: int = 0) -> tuple[dict | None, list[int]]:
+    """One frame and the file descriptors that came with it; ``(None, [])`` at the end of
+    the stream."""
+    fds: list[int] = []
+    data = b""
+    while len(data) < _HEADER.size:
+        if max_fds and not data:
+            chunk, fds, _, _ = socket.recv_fds(connection, 65536, max_fds)
+        else:
+            chunk = connection.recv(65536)
+        if not chunk:
+            return None, fds
+        data += chunk
+    (length,) = _HEADER.unpack(data[: _HEADER.size])
+    data = data[_HEADER.size :]
+    while len(data) < length:
+        chunk = connection.recv(max(65536, length - len(data)))
+        if not chunk:
+            return None, fds
+        data += chunk
+    return json.loads(data[:length]), fds
+
+
+def connect(path: Path | None = None, timeout: float | None = REPLY_TIMEOUT) -> socket.socket:
+    """A connection to the daemon (``OSError`` when none answers at ``path``)."""
+    path = socket_path() if path is None else path
+    problem = private_folder_problem(path.parent)
+    if problem:
+        raise ConnectionRefusedError(problem)
+    connection = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    connection.settimeout(timeout)
+    try:
+        connection.connect(str(path))
+    except OSError:
+        connection.close()
+        raise
+    return connection
+
+
+def control(action: str, path: Path | None = None, timeout: float = REPLY_TIMEOUT) -> dict:
+    """Send ``{"control": action}`` (``status`` or ``stop``) and return the reply."""
+    with connect(path, timeout) as connection:
+        send_frame(connection, {"control": action})
+        reply, _ = receive_frame(connection)
+    if reply is None:
+        raise ConnectionResetError("the daemon closed the connection without a reply")
+    return reply
+
+
+def _standard_fds() -> tuple[list[int], list[int]]:
+    """Descriptors 0, 1, 2 to pass (``/dev/null`` in place of a closed one), and the ones
+    opened here to close afterwards."""
+    fds, opened = [], []
+    for fd in (0, 1, 2):
+        try:
+            os.fstat(fd)
+            fds.append(fd)
+        except OSError:
+            null = os.open(os.devnull, os.O_RDWR)
+            fds.append(null)
+            opened.append(null)
+    return fds, opened
+
+
+def _stream_settings() -> dict:
+    settings = {}
+    for name in ("stdin", "stdout", "stderr"):
+        stream = getattr(sys, name)
+        settings[name] = {
+            "encoding": getattr(stream, "encoding", None) or "utf-8",
+            "errors": getattr(stream, "errors", None) or "strict",
+        }
+    return settings
+
+
+def _command_of(argv: list[str]) -> str | None:
+    for word in argv:
+        if not word.startswith("-"):
+            return word
+    return None
+
+
+def may_delegate(argv: list[str]) -> bool:
+    """Whether to offer ``argv`` to a daemon: a command is named, it is not one of
+    :data:`NOT_DELEGATED`, the platform can, and ``VDLAB_NO_DAEMON`` is not set."""
+    command = _command_of(argv)
+    return (
+        command is not None
+        and command not in NOT_DELEGATED
+        and not os.environ.get(DISABLE_VARIABLE)
+        and not IN_DAEMON
+        and available()
+    )
+
+
+def delegate(argv: list[str]) -> int | None:
+    """Run ``argv`` in the daemon and return its exit status; None when no daemon takes it
+    (the caller then runs the command itself)."""
+    path = socket_path()
+    if not path.exists():
+        return None
+    try:
+        connection = connect(path)
+    except OSError:
+        return None
+    with connection:
+        fds, opened = _standard_fds()
+        request = {
+            "argv": argv,
+            "cwd": os.getcwd(),
+            "environment": dict(os.environ),
+            "interpreter": interpreter_settings(),
+            "streams": _stream_settings(),
+        }
+        try:
+            send_frame(connection, request, fds)
+            reply, _ = receive_frame(connection)
+        except OSError:
+            return None
+        finally:
+            for fd in opened:
+                os.close(fd)
+        if reply is None or "pid" not in reply:
+            return None  # declined (stale or another interpreter setting) or gone
+        return _wait_for_status(connection, int(reply["pid"]))
+
+
+def _wait_for_status(connection: socket.socket, child: int) -> int:
+    """Forward signals to the daemon's ``child`` until it reports its exit status."""
+
+    forwarded = set()
+
+    def forward(signal_number, _frame):
+        forwarded.add(signal_number)
+        try:
+            os.kill(child, signal_number)
+        except ProcessLookupError:
+            pass
+
+    previous = {}
+    for name in FORWARDED_SIGNALS:
+        number = getattr(signal, name, None)
+        if number is not None:
+            previous[number] = signal.signal(number, forward)
+    try:
+        connection.settimeout(None)
+        while True:
+            try:
+                reply, _ = receive_frame(connection)
+                break
+            except InterruptedError:  # pragma: no cover - PEP 475 retries for us
+                continue
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+    if reply is None or "status" not in reply:
+        print(
+            f"vdlab: the run in the daemon (process {child}) ended without an exit status; "
+            f"see its log, {log_path()}",
+            file=sys.stderr,
+        )
+        return 1
+    status = int(reply["status"])
+    if status == 130 and signal.SIGINT in forwarded:
+        # As Python itself ends on Ctrl-C: killed by SIGINT, so a calling shell or script
+        # sees an interrupted command (and stops its loop), not merely a failed one.
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        os.kill(os.getpid(), signal.SIGINT)
+    return status

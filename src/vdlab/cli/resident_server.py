@@ -1,0 +1,371 @@
+"""The CLI's resident process, server side: ``python -m vdlab.cli.resident_server``.
+
+Started by ``vdlab daemon start`` (:mod:`vdlab.cli.daemon`) in a session of its own. It
+warms the models (:data:`WARM_UP`: each lab's default command, run once with its output
+thrown away, so numba's kernels are loaded or compiled), then serves the socket of
+:mod:`vdlab.cli.resident`: for each command a forked child takes the caller's standard
+streams, folder and environment, runs :func:`vdlab.cli.main.main` and reports its exit
+status. The daemon itself stays single-threaded, so every fork is safe.
+
+It stops on ``vdlab daemon stop`` or SIGTERM, after :data:`DEFAULT_IDLE_MINUTES` without a
+request, and at the first request after any of vdlab's source files changed (that
+request is declined and the client runs it itself, on the new code).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import gc
+import io
+import os
+import signal
+import socket
+import struct
+import sys
+import time
+from pathlib import Path
+
+from vdlab.cli import resident
+
+DEFAULT_IDLE_MINUTES = 60.0
+"""Minutes without a request after which the daemon exits (its memory, about 200 MB,
+goes back to the system)."""
+
+WARM_UP = (
+    ["cornering"],
+    ["cornering", "--model", "nonlinear", "--tyre", "magic-formula"],
+    ["abs"],
+    ["tyre", "sweep"],
+    ["handling", "step"],
+)
+"""Commands run once at start so their kernels are in memory before the first fork; other
+options load their kernels in the child (from numba's cache: milliseconds)."""
+
+REQUEST_TIMEOUT = 5.0
+"""How long a connected client may take to send its request [s]."""
+
+
+def log(message: str) -> None:
+    """One timestamped line on the daemon's log (its standard error)."""
+    stamp = time.strftime("%Y-%m-%d %H:%M:%S")
+    print(f"{stamp} vdlab daemon[{os.getpid()}]: {message}", file=sys.stderr, flush=True)
+
+
+def source_stamp(package: Path | None = None) -> tuple[int, int, int]:
+    """``(files, newest mtime [ns], total size [bytes])`` of the ``.py`` files under
+    ``package`` (default: vdlab's own folder): any edit, added or removed file changes it."""
+    if package is None:
+        import vdlab
+
+        package = Path(vdlab.__file__).parent
+    count = newest = size = 0
+    stack = [package]
+    while stack:
+        with os.scandir(stack.pop()) as entries:
+            for entry in entries:
+                if entry.is_dir(follow_symlinks=False):
+                    if entry.name != "__pycache__":
+                        stack.append(Path(entry.path))
+                elif entry.name.endswith(".py"):
+                    info = entry.stat()
+                    count += 1
+                    newest = max(newest, info.st_mtime_ns)
+                    size += info.st_size
+    return count, newest, size
+
+
+def warm_up() -> float:
+    """Run :data:`WARM_UP` with output discarded; returns the time taken [s]."""
+    from vdlab.cli.main import main
+
+    start = time.perf_counter()
+    for argv in WARM_UP:
+        sink = io.StringIO()
+        try:
+            with contextlib.redirect_stdout(sink), contextlib.redirect_stderr(sink):
+                status = main(list(argv))
+        except SystemExit as stop:
+            status = stop.code
+        except Exception as error:  # a warm-up that fails must not stop the daemon
+            status = f"{type(error).__name__}: {error}"
+        if status not in (0, None):
+            log(f"warm-up 'vdlab {' '.join(argv)}' gave {status!r}: {sink.getvalue()[-300:]}")
+    return time.perf_counter() - start
+
+
+def peer_uid(connection: socket.socket) -> int | None:
+    """The connecting process's user id (Linux), or None where the system cannot tell."""
+    if not hasattr(socket, "SO_PEERCRED"):
+        return None
+    credentials = connection.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, 12)
+    _, uid, _ = struct.unpack("3i", credentials)
+    return uid
+
+
+class Server:
+    """The daemon's state: its socket, start-up settings and counters."""
+
+    def __init__(self, path: Path, idle_seconds: float):
+        self.path = path
+        self.idle_seconds = idle_seconds
+        self.started = time.time()
+        self.served = 0
+        self.warm_up_seconds = 0.0
+        self.stamp = source_stamp()
+        self.interpreter = resident.interpreter_settings()
+        self.listener: socket.socket | None = None
+        self.running = True
+
+    def bind(self) -> None:
+        """Listen on :attr:`path`: bound under a temporary name and renamed, so a client
+        finds a socket that answers or none."""
+        temporary = self.path.with_name(f"{self.path.name}.{os.getpid()}")
+        with contextlib.suppress(FileNotFoundError):
+            temporary.unlink()
+        listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        listener.bind(str(temporary))
+        os.chmod(temporary, 0o600)
+        listener.listen(64)
+        os.replace(temporary, self.path)
+        self.listener = listener
+        self.inode = self.path.stat().st_ino
+
+    def release(self) -> None:
+        """Remove the socket, if it is still this daemon's (a newer one may have taken it)."""
+        with contextlib.suppress(OSError):
+            if self.path.stat().st_ino == self.inode:
+                self.path.unlink()
+        if self.listener is not None:
+            self.listener.close()
+
+    def status(self) -> dict:
+        import vdlab
+
+        return {
+            "pid": os.getpid(),
+            "socket": str(self.path),
+            "log": str(resident.log_path(self.path.parent)),
+            "python": sys.executable,
+            "vdlab": vdlab.__version__,
+            "started": self.started,
+            "uptime_s": time.time() - self.started,
+            "served": self.served,
+            "warm_up_s": self.warm_up_seconds,
+            "idle_timeout_s": self.idle_seconds,
+        }
+
+    def serve(self) -> None:
+        """Accept requests until stopped, idle or stale."""
+        last_request = time.monotonic()
+        while self.running:
+            remaining = self.idle_seconds - (time.monotonic() - last_request)
+            if remaining <= 0:
+                log(f"no request for {self.idle_seconds / 60:g} min: stopping")
+                return
+            self.listener.settimeout(remaining)
+            try:
+                connection, _ = self.listener.accept()
+            except TimeoutError:
+                continue
+            except InterruptedError:  # pragma: no cover - PEP 475 retries
+                continue
+            last_request = time.monotonic()
+            with connection:
+                self.handle(connection)
+
+    def handle(self, connection: socket.socket) -> None:
+        uid = peer_uid(connection)
+        if uid is not None and uid != os.getuid():
+            log(f"refused a connection from uid {uid}")
+            return
+        connection.settimeout(REQUEST_TIMEOUT)
+        try:
+            request, fds = resident.receive_frame(connection, max_fds=3)
+        except (OSError, ValueError) as error:
+            log(f"unreadable request: {error}")
+            return
+        try:
+            if request is None:
+                return
+            if "control" in request:
+                self.control(connection, request["control"])
+                return
+            reason = self.decline_reason(request, fds)
+            if reason:
+                log(f"declined 'vdlab {' '.join(request.get('argv', []))}': {reason}")
+                with contextlib.suppress(OSError):
+                    resident.send_frame(connection, {"decline": reason})
+                return
+            self.fork_run(connection, request, fds)
+        finally:
+            for fd in fds:
+                with contextlib.suppress(OSError):
+                    os.close(fd)
+
+    def control(self, connection: socket.socket, action: str) -> None:
+        if action == "status":
+            resident.send_frame(connection, self.status())
+        elif action == "stop":
+            resident.send_frame(connection, {"stopping": True, "pid": os.getpid()})
+            log("stopped by 'vdlab daemon stop'")
+            self.running = False
+        else:
+            resident.send_frame(connection, {"error": f"unknown control {action!r}"})
+
+    def decline_reason(self, request: dict, fds: list[int]) -> str | None:
+        """Why the caller must run this request itself, or None to run it here."""
+        if len(fds) != 3 or not isinstance(request.get("argv"), list):
+            return "a request needs the arguments and three standard streams"
+        if source_stamp() != self.stamp:
+            self.running = False
+            return "vdlab's source files changed since the daemon started (it stops now)"
+        if request.get("interpreter") != self.interpreter:
+            return "the caller's NUMBA_*/PYTHON* variables or -W options differ from the daemon's"
+        return None
+
+    def fork_run(self, connection: socket.socket, request: dict, fds: list[int]) -> None:
+        pid = os.fork()
+        if pid == 0:  # the child: never returns
+            status = 1
+            try:
+                status = run_child(self.listener, connection, request, fds)
+            finally:
+                os._exit(status)
+        self.served += 1
+        log(f"process {pid}: vdlab {' '.join(request['argv'])}")
+
+
+def _text_stream(fd: int, mode: str, settings: dict):
+    raw = io.FileIO(fd, mode, closefd=False)
+    interactive = os.isatty(fd)
+    if mode == "r":
+        buffered = io.BufferedReader(raw)
+    else:
+        buffered = io.BufferedWriter(raw)
+    return io.TextIOWrapper(
+        buffered,
+        encoding=settings.get("encoding") or "utf-8",
+        errors=settings.get("errors") or "strict",
+        line_buffering=interactive or fd == 2,
+    )
+
+
+def run_child(listener, connection: socket.socket, request: dict, fds: list[int]) -> int:
+    """In the forked child: take the caller's streams, folder and environment, report the
+    pid, run the command, report its exit status; returns that status."""
+    listener.close()
+    for number in (signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, signal.SIGCHLD):
+        signal.signal(number, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    for target, fd in enumerate(fds):
+        os.dup2(fd, target)
+        os.close(fd)
+    streams = request.get("streams", {})
+    sys.stdin = _text_stream(0, "r", streams.get("stdin", {}))
+    sys.stdout = _text_stream(1, "w", streams.get("stdout", {}))
+    sys.stderr = _text_stream(2, "w", streams.get("stderr", {}))
+    connection.settimeout(None)
+    try:
+        resident.send_frame(connection, {"pid": os.getpid()})
+    except OSError:
+        return 1  # the client gave up waiting and runs the command itself
+    _end_with_the_client(connection)
+    os.chdir(request["cwd"])
+    os.environ.clear()
+    os.environ.update(request["environment"])
+    argv = [str(word) for word in request["argv"]]
+    sys.argv = ["vdlab", *argv]
+    gc.unfreeze()
+    status = _run_main(argv)
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError):
+            stream.flush()
+    with contextlib.suppress(OSError):
+        resident.send_frame(connection, {"status": status})
+    return status
+
+
+def _end_with_the_client(connection: socket.socket) -> None:
+    """Stop this run if the client goes away unannounced (``kill -9``, a closed terminal):
+    a thread waits on the connection, where the client never writes; the end of the stream
+    means it is gone, and a SIGTERM ends the run as it would have ended the client."""
+    import threading
+
+    def watch():
+        try:
+            while connection.recv(1):
+                pass
+        except OSError:
+            pass
+        os.kill(os.getpid(), signal.SIGTERM)
+
+    threading.Thread(target=watch, name="vdlab-client-watch", daemon=True).start()
+
+
+def _run_main(argv: list[str]) -> int:
+    """:func:`vdlab.cli.main.main` with what the interpreter would do around it: the exit
+    status of ``SystemExit``, 130 on Ctrl-C, a traceback and 1 on a crash."""
+    from vdlab.cli.main import main
+
+    try:
+        return int(main(argv) or 0)
+    except SystemExit as stop:
+        code = stop.code
+        if code is None:
+            return 0
+        if isinstance(code, int):
+            return code
+        print(code, file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+    except BaseException:
+        import traceback
+
+        traceback.print_exc()
+        return 1
+
+
+def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(prog="python -m vdlab.cli.resident_server")
+    parser.add_argument("--socket", type=Path, default=None, help="socket path")
+    parser.add_argument("--idle-minutes", type=float, default=DEFAULT_IDLE_MINUTES)
+    parser.add_argument("--no-warm-up", action="store_true", help="skip the warm-up runs")
+    return parser.parse_args(argv)
+
+
+def main(argv: list[str] | None = None) -> int:
+    arguments = parse_arguments(argv)
+    path = resident.socket_path() if arguments.socket is None else arguments.socket
+    problem = resident.private_folder_problem(path.parent)
+    if problem:
+        log(f"cannot serve: {problem}")
+        return 2
+    resident.IN_DAEMON = True
+    server = Server(path, arguments.idle_minutes * 60.0)
+
+    def stop(_signal_number, _frame):
+        log("stopped by SIGTERM")
+        server.release()
+        os._exit(0)
+
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if not arguments.no_warm_up:
+        server.warm_up_seconds = warm_up()
+        log(f"warmed the models in {server.warm_up_seconds:.1f} s")
+    signal.signal(signal.SIGCHLD, signal.SIG_IGN)  # children are reaped by the system
+    gc.collect()
+    gc.freeze()  # the warm heap stays shared with the children (copy-on-write)
+    server.bind()
+    log(f"serving {path}")
+    try:
+        server.serve()
+    finally:
+        server.release()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

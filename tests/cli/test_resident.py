@@ -1,0 +1,305 @@
+"""The resident process, ``vdlab daemon``: a command run in it is the command run alone.
+
+The reference in every comparison is the same command in its own process
+(``VDLAB_NO_DAEMON=1``): byte-equal output, equal exit status and error line. That a
+command really ran in the daemon is read from the daemon's own count of commands served.
+One daemon serves the module (its start is a warm-up of about a second on a warm kernel
+cache); the tests that stop or replace a daemon start their own in another folder.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from vdlab.cli import resident, resident_server
+
+pytestmark = pytest.mark.skipif(not resident.available(), reason="needs fork and SCM_RIGHTS")
+
+VDLAB = [sys.executable, "-m", "vdlab"]
+STOP_WAIT_SECONDS = 15.0
+"""How long a stopped daemon may take to exit [s] (it answers, then leaves its loop)."""
+
+
+def private_folder(tmp_path_factory, name: str) -> Path:
+    folder = tmp_path_factory.mktemp(name)
+    folder.chmod(0o700)
+    return folder
+
+
+def environment(folder: Path, **extra) -> dict:
+    env = {k: v for k, v in os.environ.items() if k != resident.DISABLE_VARIABLE}
+    env[resident.RUNTIME_VARIABLE] = str(folder)
+    env.update(extra)
+    return env
+
+
+def vdlab(args, env, **kwargs) -> subprocess.CompletedProcess:
+    kwargs.setdefault("timeout", 300)
+    return subprocess.run(VDLAB + list(args), env=env, capture_output=True, **kwargs)
+
+
+def alone(args, env, **kwargs) -> subprocess.CompletedProcess:
+    """``args`` in a process of its own: the reference."""
+    return vdlab(args, {**env, resident.DISABLE_VARIABLE: "1"}, **kwargs)
+
+
+def status_of(env) -> dict:
+    result = vdlab(["daemon", "status", "--json"], env, text=True)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+def process_gone(pid: int) -> bool:
+    deadline = time.monotonic() + STOP_WAIT_SECONDS
+    while time.monotonic() < deadline:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        # The daemon is our grandchild's child: once it exits, init reaps it.
+        time.sleep(0.05)
+    return False
+
+
+def start_daemon(env, *extra) -> dict:
+    started = vdlab(["daemon", "start", *extra], env, text=True, timeout=900)
+    assert started.returncode == 0, started.stderr
+    assert "running (process" in started.stdout
+    status = status_of(env)
+    assert status["running"]
+    return status
+
+
+def stop_daemon(env, pid: int) -> None:
+    stopped = vdlab(["daemon", "stop"], env, text=True)
+    assert stopped.returncode == 0, stopped.stderr
+    if not process_gone(pid):
+        os.kill(pid, signal.SIGKILL)
+        pytest.fail(f"the daemon {pid} did not exit within {STOP_WAIT_SECONDS} s of 'stop'")
+
+
+@pytest.fixture(scope="module")
+def daemon(tmp_path_factory):
+    folder = private_folder(tmp_path_factory, "run")
+    env = environment(folder)
+    status = start_daemon(env)
+    yield env
+    stop_daemon(env, status["pid"])
+
+
+def log_lines(env) -> list[str]:
+    return resident.log_path(Path(env[resident.RUNTIME_VARIABLE])).read_text().splitlines()
+
+
+def served(env) -> int:
+    return status_of(env)["served"]
+
+
+def test_a_command_in_the_daemon_prints_what_it_prints_alone(daemon):
+    before = served(daemon)
+    ours = vdlab(["cornering", "--json"], daemon)
+    assert served(daemon) == before + 1  # it ran there
+    reference = alone(["cornering", "--json"], daemon)
+    assert ours.returncode == reference.returncode == 0
+    assert ours.stdout == reference.stdout
+    assert json.loads(ours.stdout)["runs"]["linear"]["max_lateral_acceleration"] > 0
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["cornering", "--speed", "nan"],
+        ["cornering", "--speed", "nan", "--json"],
+        ["abs", "--load", "-5"],
+        ["cornering", "--no-such-option"],
+        ["tyre"],
+    ],
+)
+def test_bad_input_gives_the_same_line_and_status(daemon, args):
+    ours = vdlab(args, daemon, text=True)
+    reference = alone(args, daemon, text=True)
+    assert ours.returncode == reference.returncode == 2
+    assert ours.stderr == reference.stderr
+    assert ours.stderr.count("\n") == 1 and "Traceback" not in ours.stderr
+    assert ours.stdout == reference.stdout
+
+
+def test_csv_to_standard_output_and_to_a_file_in_the_callers_folder(daemon, tmp_path):
+    ours = vdlab(["cornering", "--csv", "-"], daemon)
+    reference = alone(["cornering", "--csv", "-"], daemon)
+    assert ours.returncode == 0 and ours.stdout == reference.stdout
+    # The header and 10,001 samples (10 s at 1 ms) of each of the two models.
+    assert ours.stdout.count(b"\n") == 1 + 2 * 10_001
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "theirs").mkdir()
+    vdlab(["abs", "--csv", "out.csv", "--quiet"], daemon, cwd=tmp_path / "mine", check=True)
+    alone(["abs", "--csv", "out.csv", "--quiet"], daemon, cwd=tmp_path / "theirs", check=True)
+    assert (tmp_path / "mine/out.csv").read_bytes() == (tmp_path / "theirs/out.csv").read_bytes()
+
+
+def test_standard_input_reaches_the_command(daemon):
+    rows = "lab,speed,model\ncornering,20,linear\ncornering,40,linear\ncornering,-3,linear\n"
+    before = served(daemon)
+    ours = vdlab(["batch", "-", "--output", "-", "--quiet"], daemon, input=rows, text=True)
+    assert served(daemon) == before + 1
+    reference = alone(["batch", "-", "--output", "-", "--quiet"], daemon, input=rows, text=True)
+    assert ours.returncode == reference.returncode
+    assert ours.stdout.splitlines()[0] == reference.stdout.splitlines()[0]
+    assert len(ours.stdout.splitlines()) == 4  # header and three rows, the bad one named
+    assert "speed" in ours.stdout.splitlines()[3]
+
+
+def test_the_callers_environment_reaches_the_command(daemon, tmp_path):
+    # The web app's data folder follows XDG_DATA_HOME, which the daemon did not start with.
+    session = "a" * 43
+    env = {**daemon, "XDG_DATA_HOME": str(tmp_path / "data")}
+    ours = vdlab(["report", session, "--out", "x.html"], env, text=True, cwd=tmp_path)
+    assert ours.returncode == 2
+    assert str(tmp_path / "data" / "vdlab") in ours.stderr
+
+
+def test_other_numba_settings_run_the_command_alone(daemon):
+    before = served(daemon)
+    ours = vdlab(["cornering", "--json"], {**daemon, "NUMBA_OPT": "2"})
+    assert served(daemon) == before  # declined: numba reads NUMBA_* only when it starts
+    assert ours.returncode == 0
+    assert ours.stdout == alone(["cornering", "--json"], daemon).stdout
+
+
+def test_the_client_imports_neither_numpy_nor_numba(daemon):
+    code = (
+        "import sys; from vdlab.cli.main import main; status = main(['cornering', '--quiet']);"
+        "print('LOADED', 'numpy' in sys.modules, 'numba' in sys.modules, status)"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code], env=daemon, capture_output=True, text=True, timeout=120
+    )
+    assert result.stdout.strip().splitlines()[-1] == "LOADED False False 0"
+
+
+LONG_BATCH_ROWS = 2000
+"""Non-linear cornering runs one at a time: tens of seconds, so a signal lands mid-batch."""
+
+
+def start_long_batch(daemon, folder: Path) -> tuple[subprocess.Popen, int]:
+    """A long ``vdlab batch`` through the daemon: the client and the daemon's child."""
+    rows = [f"cornering,{10 + i % 30},nonlinear" for i in range(LONG_BATCH_ROWS)]
+    (folder / "rows.csv").write_text("\n".join(["lab,speed,model", *rows]) + "\n")
+    args = ["batch", "rows.csv", "--output", "out.csv", "--single-runs", "--quiet"]
+    before = served(daemon)
+    client = subprocess.Popen(VDLAB + args, env=daemon, cwd=folder, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    while served(daemon) == before and time.monotonic() < deadline:
+        time.sleep(0.05)
+    runs = [line for line in log_lines(daemon) if line.endswith(": vdlab " + " ".join(args))]
+    return client, int(runs[-1].split("process ")[1].split(":")[0])
+
+
+def test_ctrl_c_stops_the_run_in_the_daemon(daemon, tmp_path):
+    client, child = start_long_batch(daemon, tmp_path)
+    time.sleep(0.5)  # the child is in its runs
+    start = time.monotonic()
+    client.send_signal(signal.SIGINT)
+    client.wait(timeout=30)
+    assert client.returncode == -signal.SIGINT  # as Python itself ends on Ctrl-C
+    assert time.monotonic() - start < 10  # the run stopped; it did not finish its rows
+    assert process_gone(child)
+    table = tmp_path / "out.csv"
+    assert not table.exists() or len(table.read_text().splitlines()) <= LONG_BATCH_ROWS
+
+
+def test_a_run_whose_client_is_killed_stops(daemon, tmp_path):
+    client, child = start_long_batch(daemon, tmp_path)
+    client.kill()  # SIGKILL: no chance to forward anything
+    client.wait(timeout=30)
+    assert process_gone(child)  # it noticed the closed connection
+
+
+def test_start_again_finds_the_running_daemon(daemon):
+    pid = status_of(daemon)["pid"]
+    again = vdlab(["daemon", "start"], daemon, text=True)
+    assert again.returncode == 0 and f"already running (process {pid})" in again.stdout
+    assert status_of(daemon)["pid"] == pid
+
+
+@pytest.mark.parametrize("minutes", ["0", "-1", "nan", "inf", "10081", "1e300"])
+def test_start_refuses_an_idle_time_outside_0_to_a_week(daemon, minutes):
+    result = alone(["daemon", "start", "--idle-minutes", minutes], daemon, text=True)
+    assert result.returncode == 2
+    assert result.stderr.startswith("vdlab daemon: error: --idle-minutes = ")
+    assert "above 0 and at most 10080 (a week)" in result.stderr
+    assert result.stderr.count("\n") == 1
+
+
+def test_after_stop_commands_run_alone_and_the_socket_is_gone(tmp_path_factory):
+    folder = private_folder(tmp_path_factory, "stop")
+    env = environment(folder)
+    status = start_daemon(env)
+    socket_file = Path(status["socket"])
+    assert socket_file.parent == folder and socket_file.exists()
+    stop_daemon(env, status["pid"])
+    assert not socket_file.exists()
+    assert status_of(env) == {"running": False}
+    ours = vdlab(["cornering", "--json"], env)
+    assert ours.returncode == 0 and ours.stdout == alone(["cornering", "--json"], env).stdout
+
+
+def test_an_idle_daemon_stops_by_itself(tmp_path_factory):
+    folder = private_folder(tmp_path_factory, "idle")
+    env = environment(folder)
+    status = start_daemon(env, "--idle-minutes", "0.02")  # 1.2 s
+    assert process_gone(status["pid"])
+    assert not Path(status["socket"]).exists()
+    log = resident.log_path(folder).read_text()
+    assert "no request for 0.02 min: stopping" in log
+
+
+def test_a_folder_open_to_others_is_refused(tmp_path):
+    folder = tmp_path / "shared"
+    folder.mkdir(mode=0o755)
+    folder.chmod(0o755)
+    assert "open to other users (mode 755" in resident.private_folder_problem(folder)
+    env = environment(folder)
+    result = alone(["daemon", "start"], env, text=True)
+    assert result.returncode == 2
+    assert "cannot hold the daemon's socket" in result.stderr
+    assert resident.private_folder_problem(tmp_path / "missing").endswith("does not exist")
+    (tmp_path / "a-file").write_text("")
+    result = alone(["daemon", "start"], environment(tmp_path / "a-file"), text=True)
+    assert result.returncode == 2 and result.stderr.count("\n") == 1
+    assert "cannot hold the daemon's socket: it cannot be made (File exists)" in result.stderr
+
+
+def test_source_stamp_changes_with_any_source_edit(tmp_path):
+    package = tmp_path / "pkg"
+    (package / "sub" / "__pycache__").mkdir(parents=True)
+    (package / "a.py").write_text("x = 1\n")
+    (package / "sub" / "b.py").write_text("y = 2\n")
+    first = resident_server.source_stamp(package)
+    assert first[0] == 2
+    (package / "sub" / "__pycache__" / "b.cpython-311.pyc").write_bytes(b"compiled")
+    (package / "notes.txt").write_text("not code")
+    assert resident_server.source_stamp(package) == first  # caches and data do not count
+    (package / "sub" / "b.py").write_text("y = 3\n")  # same size, newer
+    os.utime(package / "sub" / "b.py", ns=(first[1] + 10**9, first[1] + 10**9))
+    second = resident_server.source_stamp(package)
+    assert second != first
+    (package / "c.py").write_text("")
+    assert resident_server.source_stamp(package)[0] == 3
+
+
+def test_a_stale_daemon_declines_and_stops(tmp_path, monkeypatch):
+    server = resident_server.Server(tmp_path / "x.sock", idle_seconds=60.0)
+    request = {"argv": ["cornering"], "interpreter": resident.interpreter_settings()}
+    assert server.decline_reason(request, [0, 1, 2]) is None
+    monkeypatch.setattr(resident_server, "source_stamp", lambda: (0, 0, 0))
+    assert "source files changed" in server.decline_reason(request, [0, 1, 2])
+    assert server.running is False
