@@ -166,12 +166,24 @@ def test_the_callers_environment_reaches_the_command(daemon, tmp_path):
     assert str(tmp_path / "data" / "vdlab") in ours.stderr
 
 
-def test_other_numba_settings_run_the_command_alone(daemon):
+@pytest.mark.parametrize(
+    "setting", [{"NUMBA_OPT": "2"}, {"PYTHONHASHSEED": "7"}, {"PYTHONWARNINGS": "error"}]
+)
+def test_other_interpreter_settings_run_the_command_alone(daemon, setting):
     before = served(daemon)
-    ours = vdlab(["cornering", "--json"], {**daemon, "NUMBA_OPT": "2"})
-    assert served(daemon) == before  # declined: numba reads NUMBA_* only when it starts
+    ours = vdlab(["cornering", "--json"], {**daemon, **setting})
+    assert served(daemon) == before  # declined: these act only when a process starts
     assert ours.returncode == 0
     assert ours.stdout == alone(["cornering", "--json"], daemon).stdout
+
+
+def test_python_options_run_the_command_alone(daemon):
+    before = served(daemon)
+    ours = subprocess.run(
+        [sys.executable, "-O", "-m", "vdlab", "cornering", "--json"], env=daemon,
+        capture_output=True, timeout=300,
+    )  # fmt: skip
+    assert served(daemon) == before and ours.returncode == 0
 
 
 def test_the_client_imports_neither_numpy_nor_numba(daemon):
@@ -185,8 +197,9 @@ def test_the_client_imports_neither_numpy_nor_numba(daemon):
     assert result.stdout.strip().splitlines()[-1] == "LOADED False False 0"
 
 
-LONG_BATCH_ROWS = 2000
-"""Non-linear cornering runs one at a time: tens of seconds, so a signal lands mid-batch."""
+LONG_BATCH_ROWS = 20_000
+"""Non-linear cornering runs one at a time: about 500 a second in a warm process, so the
+batch lasts some 40 s and a signal lands mid-batch."""
 
 
 def start_long_batch(daemon, folder: Path) -> tuple[subprocess.Popen, int]:

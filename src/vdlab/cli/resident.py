@@ -14,7 +14,7 @@ exits with its status.
 
 The client runs the command itself, as before, when there is no daemon, when the daemon
 declines (vdlab's files changed since it started, or the caller's ``NUMBA_*``/``PYTHON*``
-environment or warning options differ from the daemon's), on platforms without ``fork``
+environment, warning options or ``-O``/``-X`` modes differ from the daemon's), on platforms without ``fork``
 and descriptor passing (Windows), for ``vdlab gui`` and ``vdlab daemon``, and when
 ``VDLAB_NO_DAEMON`` is set. The socket lives in a folder only its user can open
 (:func:`runtime_dir`); the daemon also checks the caller's user id.
@@ -121,15 +121,25 @@ def log_path(folder: Path | None = None) -> Path:
     return socket_path(folder).with_suffix(".log")
 
 
+HARMLESS_VARIABLES = frozenset(
+    {"PYTHONUNBUFFERED", "PYTHONDONTWRITEBYTECODE", "PYTHONIOENCODING", "PYTHONSTARTUP"}
+)
+"""``PYTHON*`` variables a forked run need not share with the daemon: the child's streams
+are made for the caller (its encodings passed along), and the others act only at an
+interactive prompt or when compiling bytecode."""
+
+
 def interpreter_settings() -> dict:
     """What a process fixes when it starts and a forked child cannot change: the
-    ``NUMBA_*`` and ``PYTHON*`` variables and Python's ``-W`` options."""
+    ``NUMBA_*`` and ``PYTHON*`` variables (but :data:`HARMLESS_VARIABLES`), Python's
+    ``-W`` options and its ``-O``, ``-X dev`` and ``-X utf8`` modes."""
     variables = {
         name: value
         for name, value in os.environ.items()
-        if name.startswith(("NUMBA_", "PYTHON")) and name != "PYTHONUNBUFFERED"
+        if name.startswith(("NUMBA_", "PYTHON")) and name not in HARMLESS_VARIABLES
     }
-    return {"variables": variables, "warnoptions": list(sys.warnoptions)}
+    flags = [sys.flags.optimize, sys.flags.dev_mode, sys.flags.utf8_mode]
+    return {"variables": variables, "warnoptions": list(sys.warnoptions), "flags": flags}
 
 
 def send_frame(connection: socket.socket, message: dict, fds: list[int] | None = None) -> None:

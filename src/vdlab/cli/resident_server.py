@@ -29,7 +29,7 @@ from pathlib import Path
 from vdlab.cli import resident
 
 DEFAULT_IDLE_MINUTES = 60.0
-"""Minutes without a request after which the daemon exits (its memory, about 200 MB,
+"""Minutes without a request after which the daemon exits (its memory, about 180 MB,
 goes back to the system)."""
 
 WARM_UP = (
@@ -221,7 +221,10 @@ class Server:
             self.running = False
             return "vdlab's source files changed since the daemon started (it stops now)"
         if request.get("interpreter") != self.interpreter:
-            return "the caller's NUMBA_*/PYTHON* variables or -W options differ from the daemon's"
+            return (
+                "the caller's NUMBA_*/PYTHON* variables, -W options or -O/-X modes differ "
+                "from the daemon's"
+            )
         return None
 
     def fork_run(self, connection: socket.socket, request: dict, fds: list[int]) -> None:
@@ -276,7 +279,6 @@ def run_child(listener, connection: socket.socket, request: dict, fds: list[int]
     os.environ.update(request["environment"])
     argv = [str(word) for word in request["argv"]]
     sys.argv = ["vdlab", *argv]
-    gc.unfreeze()
     status = _run_main(argv)
     for stream in (sys.stdout, sys.stderr):
         with contextlib.suppress(OSError, ValueError):
