@@ -202,13 +202,15 @@ LONG_BATCH_ROWS = 20_000
 batch lasts some 40 s and a signal lands mid-batch."""
 
 
-def start_long_batch(daemon, folder: Path) -> tuple[subprocess.Popen, int]:
+def start_long_batch(daemon, folder: Path, preexec_fn=None) -> tuple[subprocess.Popen, int]:
     """A long ``vdlab batch`` through the daemon: the client and the daemon's child."""
     rows = [f"cornering,{10 + i % 30},nonlinear" for i in range(LONG_BATCH_ROWS)]
     (folder / "rows.csv").write_text("\n".join(["lab,speed,model", *rows]) + "\n")
     args = ["batch", "rows.csv", "--output", "out.csv", "--single-runs", "--quiet"]
     before = served(daemon)
-    client = subprocess.Popen(VDLAB + args, env=daemon, cwd=folder, stderr=subprocess.DEVNULL)
+    client = subprocess.Popen(
+        VDLAB + args, env=daemon, cwd=folder, stderr=subprocess.DEVNULL, preexec_fn=preexec_fn
+    )
     deadline = time.monotonic() + 60
     while served(daemon) == before and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -234,6 +236,79 @@ def test_a_run_whose_client_is_killed_stops(daemon, tmp_path):
     client.kill()  # SIGKILL: no chance to forward anything
     client.wait(timeout=30)
     assert process_gone(child)  # it noticed the closed connection
+
+
+def niceness_of(pid: int) -> int:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return int(fields[16])  # field 19 of proc(5); the split dropped pid and name
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_the_run_keeps_the_callers_niceness_and_ignored_hang_up(daemon, tmp_path):
+    def nice_and_nohup():
+        os.nice(5)
+        signal.signal(signal.SIGHUP, signal.SIG_IGN)
+
+    client, child = start_long_batch(daemon, tmp_path, preexec_fn=nice_and_nohup)
+    try:
+        assert niceness_of(child) == niceness_of(os.getpid()) + 5
+        client.send_signal(signal.SIGHUP)  # ignored by the caller: the run goes on
+        time.sleep(1.0)
+        assert client.poll() is None and not process_gone_now(child)
+    finally:
+        client.send_signal(signal.SIGINT)
+        client.wait(timeout=30)
+    assert process_gone(child)
+
+
+def process_gone_now(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    return False
+
+
+def test_files_are_made_with_the_callers_umask(daemon, tmp_path):
+    made = {}
+    for name, run in (("mine", vdlab), ("theirs", alone)):
+        (tmp_path / name).mkdir()
+        run(["abs", "--csv", "out.csv", "--quiet"], daemon, cwd=tmp_path / name, check=True,
+            preexec_fn=lambda: os.umask(0o077))  # fmt: skip
+        made[name] = (tmp_path / name / "out.csv").stat().st_mode & 0o777
+    assert made == {"mine": 0o600, "theirs": 0o600}
+
+
+def test_the_run_keeps_the_callers_file_size_limit(daemon, tmp_path):
+    import resource
+
+    def small_files():
+        resource.setrlimit(
+            resource.RLIMIT_FSIZE, (4096, resource.getrlimit(resource.RLIMIT_FSIZE)[1])
+        )
+
+    results = {}
+    for name, run in (("mine", vdlab), ("theirs", alone)):
+        (tmp_path / name).mkdir()
+        results[name] = run(["cornering", "--csv", "out.csv"], daemon, cwd=tmp_path / name,
+                            text=True, preexec_fn=small_files)  # fmt: skip
+        assert (tmp_path / name / "out.csv").stat().st_size <= 4096  # the full table is 4 MB
+    assert results["mine"].returncode == results["theirs"].returncode != 0
+    assert results["mine"].stderr == results["theirs"].stderr
+
+
+def test_a_caller_allowed_more_than_the_daemon_runs_alone():
+    import resource
+
+    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    assert resident_server.limits_above_the_daemons({"RLIMIT_NOFILE": [soft, hard]}) == []
+    if hard != resource.RLIM_INFINITY:
+        above = resident_server.limits_above_the_daemons({"RLIMIT_NOFILE": [soft, hard + 1]})
+        assert above == ["RLIMIT_NOFILE"]
+    infinite = [resource.RLIM_INFINITY, resource.RLIM_INFINITY]
+    cpu_hard = resource.getrlimit(resource.RLIMIT_CPU)[1]
+    expected = [] if cpu_hard == resource.RLIM_INFINITY else ["RLIMIT_CPU"]
+    assert resident_server.limits_above_the_daemons({"RLIMIT_CPU": infinite}) == expected
 
 
 def test_start_again_finds_the_running_daemon(daemon):

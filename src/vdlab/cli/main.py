@@ -71,7 +71,11 @@ def build_parser(command: str | None = None, *, lazy: bool = False):
     parser = _common.VdlabArgumentParser(
         prog="vdlab",
         description="vdlab: a virtual vehicle-dynamics laboratory (cornering, ABS and tyre labs).",
-        epilog="Run 'vdlab COMMAND --help' for the options of a command.",
+        epilog=(
+            "Run 'vdlab COMMAND --help' for the options of a command. Many commands in a "
+            "row: 'vdlab daemon start' keeps a warm vdlab in the background, and each "
+            "command then starts in a few hundredths of a second instead of about one."
+        ),
     )
     parser.add_argument("--version", action="version", version=f"vdlab {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")

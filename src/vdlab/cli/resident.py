@@ -10,7 +10,8 @@ connects, passes its arguments, working folder, environment and its standard inp
 output and error (the file descriptors themselves, ``SCM_RIGHTS``), and the daemon forks
 a child that runs the command exactly as the command line would, writing straight to the
 caller's terminal, pipe or file. The client forwards Ctrl-C and ``kill`` to that child and
-exits with its status.
+exits with its status. The run also keeps the caller's umask, niceness, resource limits
+and ignored signals (:func:`process_settings`).
 
 The client runs the command itself, as before, when there is no daemon, when the daemon
 declines (vdlab's files changed since it started, or the caller's ``NUMBA_*``/``PYTHON*``
@@ -142,6 +143,32 @@ def interpreter_settings() -> dict:
     return {"variables": variables, "warnoptions": list(sys.warnoptions), "flags": flags}
 
 
+LIMITS = ("RLIMIT_AS", "RLIMIT_DATA", "RLIMIT_CPU", "RLIMIT_FSIZE", "RLIMIT_NOFILE")
+"""The caller's resource limits (``ulimit -v``, ``-t``, ``-f``, ``-n``) that its run keeps."""
+
+
+def process_settings() -> dict:
+    """What else of the calling process its run keeps: the umask (so files are made with
+    the caller's permissions), the niceness (``nice vdlab ...``), the resource limits of
+    :data:`LIMITS`, and which of :data:`FORWARDED_SIGNALS` it ignores (``nohup``, a
+    background job's SIGINT)."""
+    import resource
+
+    mask = os.umask(0o022)
+    os.umask(mask)
+    limits = {
+        name: list(resource.getrlimit(getattr(resource, name)))
+        for name in LIMITS
+        if hasattr(resource, name)
+    }
+    ignored = [
+        name
+        for name in FORWARDED_SIGNALS
+        if hasattr(signal, name) and signal.getsignal(getattr(signal, name)) == signal.SIG_IGN
+    ]
+    return {"umask": mask, "niceness": os.nice(0), "limits": limits, "ignored_signals": ignored}
+
+
 def send_frame(connection: socket.socket, message: dict, fds: list[int] | None = None) -> None:
     """Send one frame (and, with ``fds``, those file descriptors along with it)."""
     data = json.dumps(message).encode()
@@ -267,6 +294,7 @@ def delegate(argv: list[str]) -> int | None:
             "environment": dict(os.environ),
             "interpreter": interpreter_settings(),
             "streams": _stream_settings(),
+            "process": process_settings(),
         }
         try:
             send_frame(connection, request, fds)
@@ -296,7 +324,7 @@ def _wait_for_status(connection: socket.socket, child: int) -> int:
     previous = {}
     for name in FORWARDED_SIGNALS:
         number = getattr(signal, name, None)
-        if number is not None:
+        if number is not None and signal.getsignal(number) != signal.SIG_IGN:
             previous[number] = signal.signal(number, forward)
     try:
         connection.settimeout(None)

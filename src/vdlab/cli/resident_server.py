@@ -18,6 +18,7 @@ import argparse
 import contextlib
 import gc
 import io
+import math
 import os
 import signal
 import socket
@@ -220,6 +221,9 @@ class Server:
         if source_stamp() != self.stamp:
             self.running = False
             return "vdlab's source files changed since the daemon started (it stops now)"
+        above = limits_above_the_daemons(request.get("process", {}).get("limits", {}))
+        if above:
+            return f"the caller allows more than the daemon may give ({', '.join(above)})"
         if request.get("interpreter") != self.interpreter:
             return (
                 "the caller's NUMBA_*/PYTHON* variables, -W options or -O/-X modes differ "
@@ -237,6 +241,48 @@ class Server:
                 os._exit(status)
         self.served += 1
         log(f"process {pid}: vdlab {' '.join(request['argv'])}")
+
+
+def _limit_value(value: int) -> float:
+    import resource
+
+    return math.inf if value == resource.RLIM_INFINITY else value
+
+
+def limits_above_the_daemons(limits: dict) -> list[str]:
+    """The caller's resource limits that exceed the daemon's hard limits (a forked child
+    can lower its limits but not raise them)."""
+    import resource
+
+    above = []
+    for name, (soft, hard) in limits.items():
+        number = getattr(resource, name, None)
+        if number is None:
+            continue
+        ceiling = _limit_value(resource.getrlimit(number)[1])
+        if max(_limit_value(soft), _limit_value(hard)) > ceiling:
+            above.append(name)
+    return above
+
+
+def take_process_settings(settings: dict) -> None:
+    """In the child: the caller's umask, niceness, limits and ignored signals
+    (:func:`vdlab.cli.resident.process_settings`)."""
+    import resource
+
+    if "umask" in settings:
+        os.umask(int(settings["umask"]))
+    if "niceness" in settings:
+        with contextlib.suppress(OSError):  # a less nice caller than the daemon: as it is
+            os.setpriority(os.PRIO_PROCESS, 0, int(settings["niceness"]))
+    for name, (soft, hard) in settings.get("limits", {}).items():
+        number = getattr(resource, name, None)
+        if number is not None:
+            resource.setrlimit(number, (int(soft), int(hard)))
+    for name in settings.get("ignored_signals", []):
+        number = getattr(signal, name, None)
+        if number is not None:
+            signal.signal(number, signal.SIG_IGN)
 
 
 def _text_stream(fd: int, mode: str, settings: dict):
@@ -274,6 +320,7 @@ def run_child(listener, connection: socket.socket, request: dict, fds: list[int]
     except OSError:
         return 1  # the client gave up waiting and runs the command itself
     _end_with_the_client(connection)
+    take_process_settings(request.get("process", {}))
     os.chdir(request["cwd"])
     os.environ.clear()
     os.environ.update(request["environment"])
