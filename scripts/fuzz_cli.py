@@ -20,13 +20,16 @@ Usage::
 
 ``--mode fork`` (the default) forks each case from one interpreter that has imported the
 labs already (a fresh ``python -m vdlab`` costs several seconds of imports per case);
-``--mode exec`` starts a fresh interpreter per case. Each failure is written with the
+``--mode exec`` starts a fresh interpreter per case; ``--mode daemon`` too, with a
+``vdlab daemon`` running (started in a folder of the script's own and stopped at the end),
+so each case runs in a fork of the daemon as a user's command would. Each failure is written with the
 command line that reproduces it (``uv run vdlab ...``, run from the fixture folder).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import importlib.util
 import json
@@ -791,7 +794,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per case")
     parser.add_argument("--jobs", type=int, default=2, help="cases at a time")
     parser.add_argument("--memory-mb", type=int, default=3000, help="address-space cap per case")
-    parser.add_argument("--mode", choices=("fork", "exec"), default="fork")
+    parser.add_argument("--mode", choices=("fork", "exec", "daemon"), default="fork")
     parser.add_argument("--output", type=Path, default=Path("fuzz-report"), help="report folder")
     parser.add_argument("--fixtures", type=Path, help="folder for the input files (default: temp)")
     parser.add_argument("--list", action="store_true", help="print the cases and stop")
@@ -807,6 +810,33 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{len(cases)} cases; fixtures in {folder}", file=sys.stderr)
     if args.mode == "fork":
         _warm_up(folder)
+    with _daemon_for(args.mode) as daemon_status:
+        return _run_and_report(cases, folder, args, daemon_status)
+
+
+@contextlib.contextmanager
+def _daemon_for(mode: str):
+    """With ``--mode daemon``: a ``vdlab daemon`` in a private folder for the cases
+    (yields a function returning its status), stopped afterwards; otherwise nothing."""
+    if mode != "daemon":
+        yield None
+        return
+    os.environ["VDLAB_RUNTIME_DIR"] = tempfile.mkdtemp(prefix="vdlab-fuzz-run-")
+    os.environ.pop("VDLAB_NO_DAEMON", None)
+    vdlab = [sys.executable, "-m", "vdlab", "daemon"]
+    subprocess.run([*vdlab, "start", "--idle-minutes", "600"], check=True)
+
+    def status():
+        reply = subprocess.run([*vdlab, "status", "--json"], capture_output=True, check=True)
+        return json.loads(reply.stdout)
+
+    try:
+        yield status
+    finally:
+        subprocess.run([*vdlab, "stop"], check=False)
+
+
+def _run_and_report(cases, folder, args, daemon_status) -> int:
     started = time.monotonic()
     done = Counter()
 
@@ -824,6 +854,10 @@ def main(argv: list[str] | None = None) -> int:
     write_reports(outcomes, args.output, seconds)
     print(summary_table(outcomes))
     print(f"\n{len(outcomes)} cases in {seconds:.0f} s; failures in {args.output}/failures.csv")
+    if daemon_status is not None:
+        served = daemon_status()["served"]
+        delegated = sum(case.command != "gui" for case in cases)
+        print(f"the daemon served {served} of the {delegated} cases it could take")
     return 0 if all(o.kind in GOOD_KINDS for o in outcomes) else 1
 
 

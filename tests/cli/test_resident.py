@@ -391,3 +391,85 @@ def test_a_stale_daemon_declines_and_stops(tmp_path, monkeypatch):
     monkeypatch.setattr(resident_server, "source_stamp", lambda: (0, 0, 0))
     assert "source files changed" in server.decline_reason(request, [0, 1, 2])
     assert server.running is False
+
+
+# ---------------------------------------------------------------- in-process unit tests
+def test_frames_carry_large_messages_and_file_descriptors(tmp_path):
+    import socket
+
+    left, right = socket.socketpair()
+    with left, right, open(tmp_path / "f", "w") as handle:
+        message = {"environment": {"BIG": "x" * 300_000}, "argv": ["cornering"]}
+        sender = __import__("threading").Thread(
+            target=resident.send_frame, args=(left, message, [handle.fileno()])
+        )
+        sender.start()
+        received, fds = resident.receive_frame(right, max_fds=3)
+        sender.join()
+        assert received == message
+        assert len(fds) == 1
+        assert os.fstat(fds[0]).st_ino == os.fstat(handle.fileno()).st_ino  # the same file
+        os.close(fds[0])
+
+
+def test_a_truncated_frame_reads_as_the_end_of_the_stream():
+    import socket
+    import struct
+
+    left, right = socket.socketpair()
+    with right:
+        left.sendall(struct.pack(">I", 100) + b'{"argv": ')
+        left.close()
+        assert resident.receive_frame(right) == (None, [])
+
+
+def handled(server, message=None, raw: bytes | None = None, fds=None) -> dict | None:
+    """What ``server`` replies to one request over a socket pair (None: no reply)."""
+    import socket
+
+    client, daemon_side = socket.socketpair()
+    with client, daemon_side:
+        if raw is not None:
+            client.sendall(raw)
+        else:
+            resident.send_frame(client, message, fds)
+        client.shutdown(socket.SHUT_WR)
+        server.handle(daemon_side)
+        daemon_side.shutdown(socket.SHUT_WR)
+        reply, _ = resident.receive_frame(client)
+    return reply
+
+
+def test_the_server_answers_status_stop_and_bad_requests(tmp_path):
+    server = resident_server.Server(tmp_path / "x.sock", idle_seconds=60.0)
+    status = handled(server, {"control": "status"})
+    assert status["pid"] == os.getpid() and status["served"] == 0
+    assert handled(server, {"control": "restart"}) == {"error": "unknown control 'restart'"}
+    no_streams = handled(server, {"argv": ["cornering"]})
+    assert no_streams == {"decline": "a request needs the arguments and three standard streams"}
+    assert handled(server, raw=b"\x00\x00\x00\x05nope!") is None  # not JSON: logged, no crash
+    assert server.running
+    assert handled(server, {"control": "stop"}) == {"stopping": True, "pid": os.getpid()}
+    assert server.running is False
+
+
+@pytest.mark.parametrize(
+    ("raised", "status", "printed"),
+    [
+        (SystemExit(None), 0, ""),
+        (SystemExit(3), 3, ""),
+        (SystemExit("a message"), 1, "a message\n"),
+        (KeyboardInterrupt(), 130, ""),
+        (RuntimeError("boom"), 1, "RuntimeError: boom"),
+    ],
+)
+def test_a_forked_run_ends_with_the_status_python_would_give(monkeypatch, capsys, raised,
+                                                             status, printed):  # fmt: skip
+    import vdlab.cli.main
+
+    def main(argv):
+        raise raised
+
+    monkeypatch.setattr(vdlab.cli.main, "main", main)
+    assert resident_server._run_main(["cornering"]) == status
+    assert printed in capsys.readouterr().err
