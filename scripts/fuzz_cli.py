@@ -623,7 +623,13 @@ def _start(case, folder, scratch, memory_bytes, mode):
         stderr=open(err, "w"),
         preexec_fn=limit,
     )
+    # Held until run_cases reaps it: a Popen dropped while running is reaped by the next
+    # Popen's clean-up, and run_cases's own wait4 would then find no such child.
+    _LAUNCHED[process.pid] = process
     return process.pid, out, err
+
+
+_LAUNCHED: dict[int, subprocess.Popen] = {}
 
 
 def _warm_up(folder: Path) -> None:
@@ -712,6 +718,9 @@ def run_cases(
                 for path in (out, err):
                     path.unlink(missing_ok=True)
                 del running[pid]
+                launched = _LAUNCHED.pop(pid, None)
+                if launched is not None:  # reaped here: its Popen must not wait for it
+                    launched.returncode = os.waitstatus_to_exitcode(wait_status)
                 finished = True
                 if progress:
                     progress(outcomes[index])
@@ -808,6 +817,9 @@ def main(argv: list[str] | None = None) -> int:
     folder = args.fixtures or Path(tempfile.mkdtemp(prefix="vdlab-fuzz-fixtures-"))
     make_fixtures(folder)
     print(f"{len(cases)} cases; fixtures in {folder}", file=sys.stderr)
+    if args.mode == "daemon":  # their stop and start would pull the daemon from under the rest
+        cases = [case for case in cases if case.command.split()[0] != "daemon"]
+        print(f"{len(cases)} cases without those of 'vdlab daemon' itself", file=sys.stderr)
     if args.mode == "fork":
         _warm_up(folder)
     with _daemon_for(args.mode) as daemon_status:
@@ -816,24 +828,23 @@ def main(argv: list[str] | None = None) -> int:
 
 @contextlib.contextmanager
 def _daemon_for(mode: str):
-    """With ``--mode daemon``: a ``vdlab daemon`` in a private folder for the cases
-    (yields a function returning its status), stopped afterwards; otherwise nothing."""
-    if mode != "daemon":
-        yield None
-        return
+    """A private folder for daemons (the cases of ``vdlab daemon start`` start real ones,
+    stopped at the end); with ``--mode daemon``, a daemon there for the cases (yields a
+    function returning its status), otherwise None."""
     os.environ["VDLAB_RUNTIME_DIR"] = tempfile.mkdtemp(prefix="vdlab-fuzz-run-")
     os.environ.pop("VDLAB_NO_DAEMON", None)
     vdlab = [sys.executable, "-m", "vdlab", "daemon"]
-    subprocess.run([*vdlab, "start", "--idle-minutes", "600"], check=True)
+    if mode == "daemon":
+        subprocess.run([*vdlab, "start", "--idle-minutes", "600"], check=True)
 
     def status():
         reply = subprocess.run([*vdlab, "status", "--json"], capture_output=True, check=True)
         return json.loads(reply.stdout)
 
     try:
-        yield status
+        yield status if mode == "daemon" else None
     finally:
-        subprocess.run([*vdlab, "stop"], check=False)
+        subprocess.run([*vdlab, "stop"], check=False, stdout=subprocess.DEVNULL)
 
 
 def _run_and_report(cases, folder, args, daemon_status) -> int:
@@ -856,7 +867,7 @@ def _run_and_report(cases, folder, args, daemon_status) -> int:
     print(f"\n{len(outcomes)} cases in {seconds:.0f} s; failures in {args.output}/failures.csv")
     if daemon_status is not None:
         served = daemon_status()["served"]
-        delegated = sum(case.command != "gui" for case in cases)
+        delegated = sum(case.command.split()[0] not in ("gui", "daemon") for case in cases)
         print(f"the daemon served {served} of the {delegated} cases it could take")
     return 0 if all(o.kind in GOOD_KINDS for o in outcomes) else 1
 

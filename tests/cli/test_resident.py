@@ -327,6 +327,39 @@ def test_start_refuses_an_idle_time_outside_0_to_a_week(daemon, minutes):
     assert result.stderr.count("\n") == 1
 
 
+def daemons_serving(folder: Path) -> list[int]:
+    """Process ids of the daemons whose socket is in ``folder`` (from /proc)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                words = (entry / "cmdline").read_bytes().split(b"\0")
+            except OSError:
+                continue
+            if b"vdlab.cli.resident_server" in words and any(
+                word.startswith(str(folder).encode()) for word in words
+            ):
+                found.append(int(entry.name))
+    return found
+
+
+@pytest.mark.skipif(not Path("/proc/self/cmdline").exists(), reason="reads /proc")
+def test_two_starts_at_once_leave_one_daemon(tmp_path_factory):
+    folder = private_folder(tmp_path_factory, "twice")
+    env = environment(folder)
+    starts = [
+        subprocess.Popen(VDLAB + ["daemon", "start"], env=env, stdout=subprocess.PIPE,
+                         stderr=subprocess.DEVNULL, text=True)
+        for _ in range(2)
+    ]  # fmt: skip
+    printed = [start.communicate(timeout=900)[0] for start in starts]
+    assert [start.returncode for start in starts] == [0, 0]
+    assert sum("already running" in text for text in printed) == 1
+    pid = status_of(env)["pid"]
+    assert daemons_serving(folder) == [pid]
+    stop_daemon(env, pid)
+
+
 def test_after_stop_commands_run_alone_and_the_socket_is_gone(tmp_path_factory):
     folder = private_folder(tmp_path_factory, "stop")
     env = environment(folder)
@@ -410,6 +443,20 @@ def test_frames_carry_large_messages_and_file_descriptors(tmp_path):
         assert len(fds) == 1
         assert os.fstat(fds[0]).st_ino == os.fstat(handle.fileno()).st_ino  # the same file
         os.close(fds[0])
+
+
+def test_frames_sent_back_to_back_are_read_one_by_one():
+    # A fast run's pid and status reach the client in one read; neither may be lost.
+    import socket
+
+    left, right = socket.socketpair()
+    with left, right:
+        resident.send_frame(left, {"pid": 12})
+        resident.send_frame(left, {"status": 2})
+        left.shutdown(socket.SHUT_WR)
+        assert resident.receive_frame(right) == ({"pid": 12}, [])
+        assert resident.receive_frame(right) == ({"status": 2}, [])
+        assert resident.receive_frame(right) == (None, [])
 
 
 def test_a_truncated_frame_reads_as_the_end_of_the_stream():

@@ -5,6 +5,7 @@ See :mod:`vdlab.cli.resident` for what it does and when a command runs without i
 
 from __future__ import annotations
 
+import contextlib
 import json
 import subprocess
 import sys
@@ -96,11 +97,27 @@ def run_start(arguments) -> int:
             "idle_minutes",
             idle,
         )
-    existing = _running()
-    if existing:
-        print(f"vdlab daemon: already running (process {existing['pid']}), {existing['socket']}")
-        return 0
     folder = _prepare_folder()
+    with _start_lock(folder):  # two starts at once: the second finds the first's daemon
+        existing = _running()
+        if existing:
+            print(
+                f"vdlab daemon: already running (process {existing['pid']}), {existing['socket']}"
+            )
+            return 0
+        return _spawn(folder, idle)
+
+
+@contextlib.contextmanager
+def _start_lock(folder):
+    import fcntl
+
+    with open(resident.socket_path(folder).with_suffix(".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        yield
+
+
+def _spawn(folder, idle: float) -> int:
     log = resident.log_path(folder)
     command = [
         sys.executable, "-m", "vdlab.cli.resident_server",

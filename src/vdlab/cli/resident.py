@@ -181,27 +181,38 @@ def send_frame(connection: socket.socket, message: dict, fds: list[int] | None =
         connection.sendall(frame)
 
 
-def receive_frame(connection: socket.socket, max_fds: int = 0) -> tuple[dict | None, list[int]]:
-    """One frame and the file descriptors that came with it; ``(None, [])`` at the end of
-    the stream."""
+def _receive_exactly(
+    connection: socket.socket, count: int, max_fds: int = 0
+) -> tuple[bytes | None, list[int]]:
+    """``count`` bytes, never more (the next frame may follow at once), with the file
+    descriptors that came along; ``(None, fds)`` at the end of the stream."""
     fds: list[int] = []
     data = b""
-    while len(data) < _HEADER.size:
+    while len(data) < count:
         if max_fds and not data:
-            chunk, fds, _, _ = socket.recv_fds(connection, 65536, max_fds)
+            chunk, received, _, _ = socket.recv_fds(connection, count - len(data), max_fds)
+            fds.extend(received)
         else:
-            chunk = connection.recv(65536)
+            chunk = connection.recv(count - len(data))
         if not chunk:
             return None, fds
         data += chunk
-    (length,) = _HEADER.unpack(data[: _HEADER.size])
-    data = data[_HEADER.size :]
-    while len(data) < length:
-        chunk = connection.recv(max(65536, length - len(data)))
-        if not chunk:
-            return None, fds
-        data += chunk
-    return json.loads(data[:length]), fds
+    return data, fds
+
+
+def receive_frame(connection: socket.socket, max_fds: int = 0) -> tuple[dict | None, list[int]]:
+    """One frame and the file descriptors that came with it; ``(None, [])`` at the end of
+    the stream (descriptors of a frame cut short are closed)."""
+    header, fds = _receive_exactly(connection, _HEADER.size, max_fds)
+    body = None
+    if header is not None:
+        (length,) = _HEADER.unpack(header)
+        body, _ = _receive_exactly(connection, length)
+    if body is None:
+        for fd in fds:
+            os.close(fd)
+        return None, []
+    return json.loads(body), fds
 
 
 def connect(path: Path | None = None, timeout: float | None = REPLY_TIMEOUT) -> socket.socket:

@@ -118,9 +118,17 @@ class Server:
         self.listener: socket.socket | None = None
         self.running = True
 
-    def bind(self) -> None:
+    def bind(self) -> bool:
         """Listen on :attr:`path`: bound under a temporary name and renamed, so a client
-        finds a socket that answers or none."""
+        finds a socket that answers or none. False (and nothing bound) when another
+        daemon already answers there."""
+        try:
+            other = resident.control("status", self.path, timeout=2.0)
+        except OSError:
+            other = None
+        if other:
+            log(f"process {other.get('pid')} already serves {self.path}: stopping")
+            return False
         temporary = self.path.with_name(f"{self.path.name}.{os.getpid()}")
         with contextlib.suppress(FileNotFoundError):
             temporary.unlink()
@@ -131,14 +139,16 @@ class Server:
         os.replace(temporary, self.path)
         self.listener = listener
         self.inode = self.path.stat().st_ino
+        return True
 
     def release(self) -> None:
         """Remove the socket, if it is still this daemon's (a newer one may have taken it)."""
+        if self.listener is None:
+            return
         with contextlib.suppress(OSError):
             if self.path.stat().st_ino == self.inode:
                 self.path.unlink()
-        if self.listener is not None:
-            self.listener.close()
+        self.listener.close()
 
     def status(self) -> dict:
         import vdlab
@@ -407,7 +417,8 @@ def main(argv: list[str] | None = None) -> int:
     signal.signal(signal.SIGCHLD, signal.SIG_IGN)  # children are reaped by the system
     gc.collect()
     gc.freeze()  # the warm heap stays shared with the children (copy-on-write)
-    server.bind()
+    if not server.bind():
+        return 0
     log(f"serving {path}")
     try:
         server.serve()
