@@ -360,6 +360,19 @@ def test_two_starts_at_once_leave_one_daemon(tmp_path_factory):
     stop_daemon(env, pid)
 
 
+def test_restart_replaces_the_daemon(tmp_path_factory):
+    folder = private_folder(tmp_path_factory, "restart")
+    env = environment(folder)
+    first = start_daemon(env)["pid"]
+    restarted = vdlab(["daemon", "restart", "--idle-minutes", "5"], env, text=True, timeout=900)
+    assert restarted.returncode == 0, restarted.stderr
+    assert f"stopped (process {first})" in restarted.stdout
+    status = status_of(env)
+    assert status["pid"] != first and status["idle_timeout_s"] == 300.0
+    assert process_gone(first)  # stop waits for the old process to exit
+    stop_daemon(env, status["pid"])
+
+
 def test_after_stop_commands_run_alone_and_the_socket_is_gone(tmp_path_factory):
     folder = private_folder(tmp_path_factory, "stop")
     env = environment(folder)
@@ -422,6 +435,7 @@ def test_a_stale_daemon_declines_and_stops(tmp_path, monkeypatch):
     request = {"argv": ["cornering"], "interpreter": resident.interpreter_settings()}
     assert server.decline_reason(request, [0, 1, 2]) is None
     monkeypatch.setattr(resident_server, "source_stamp", lambda: (0, 0, 0))
+    assert server.status()["stale"] is True
     assert "source files changed" in server.decline_reason(request, [0, 1, 2])
     assert server.running is False
 
@@ -490,7 +504,7 @@ def handled(server, message=None, raw: bytes | None = None, fds=None) -> dict | 
 def test_the_server_answers_status_stop_and_bad_requests(tmp_path):
     server = resident_server.Server(tmp_path / "x.sock", idle_seconds=60.0)
     status = handled(server, {"control": "status"})
-    assert status["pid"] == os.getpid() and status["served"] == 0
+    assert status["pid"] == os.getpid() and status["served"] == 0 and not status["stale"]
     assert handled(server, {"control": "restart"}) == {"error": "unknown control 'restart'"}
     no_streams = handled(server, {"argv": ["cornering"]})
     assert no_streams == {"decline": "a request needs the arguments and three standard streams"}

@@ -1,4 +1,4 @@
-"""``vdlab daemon start|stop|status``: the resident process that makes commands start fast.
+"""``vdlab daemon start|stop|restart|status``: the resident process that makes commands start fast.
 
 See :mod:`vdlab.cli.resident` for what it does and when a command runs without it.
 """
@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import os
 import subprocess
 import sys
 import time
@@ -37,19 +38,26 @@ def add_parser(subparsers) -> None:
     start = actions.add_parser(
         "start", help="start the daemon (if none runs) and wait until it is warm"
     )
-    start.add_argument(
-        "--idle-minutes",
-        type=number,
-        default=60.0,
-        help="stop after this many minutes without a command",
-    )
     start.set_defaults(handler=run_start)
     stop = actions.add_parser("stop", help="stop the daemon (runs in progress finish)")
     stop.set_defaults(handler=run_stop)
+    restart = actions.add_parser(
+        "restart", help="stop the daemon and start a new one (after editing vdlab, say)"
+    )
+    restart.set_defaults(handler=run_restart)
+    for starting in (start, restart):
+        starting.add_argument(
+            "--idle-minutes",
+            type=number,
+            default=60.0,
+            help="stop after this many minutes without a command",
+        )
     status = actions.add_parser("status", help="whether a daemon runs: pid, uptime, commands")
     status.add_argument("--json", action="store_true", help="print the status as JSON")
     status.set_defaults(handler=run_status)
-    parser.set_defaults(handler=lambda _arguments: parser.error("choose start, stop or status"))
+    parser.set_defaults(
+        handler=lambda _arguments: parser.error("choose start, stop, restart or status")
+    )
 
 
 def _running() -> dict | None:
@@ -150,14 +158,38 @@ def _spawn(folder, idle: float) -> int:
     return 1
 
 
-def run_stop(arguments) -> int:
+STOP_WAIT_SECONDS = 15.0
+"""Longest wait for a stopped daemon to exit [s] (it answers, then leaves its loop)."""
+
+
+def _stop() -> int | None:
+    """Stop the daemon and wait until its process has exited; its pid, or None if none
+    ran."""
     try:
-        reply = resident.control("stop")
+        pid = int(resident.control("stop")["pid"])
     except OSError:
-        print("vdlab daemon: none running")
-        return 0
-    print(f"vdlab daemon: stopped (process {reply['pid']})")
+        return None
+    deadline = time.monotonic() + STOP_WAIT_SECONDS
+    while time.monotonic() < deadline:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.02)
+    return pid
+
+
+def run_stop(arguments) -> int:
+    pid = _stop()
+    print("vdlab daemon: none running" if pid is None else f"vdlab daemon: stopped (process {pid})")
     return 0
+
+
+def run_restart(arguments) -> int:
+    pid = _stop()
+    if pid is not None:
+        print(f"vdlab daemon: stopped (process {pid})")
+    return run_start(arguments)
 
 
 def run_status(arguments) -> int:
@@ -173,4 +205,9 @@ def run_status(arguments) -> int:
         f"min, {status['served']} commands served, warmed in {status['warm_up_s']:.1f} s\n"
         f"  socket {status['socket']}\n  log    {status['log']}"
     )
+    if status.get("stale"):
+        print(
+            "  vdlab's source files changed since it started: it will run no more commands "
+            "and stops at the next one ('vdlab daemon restart' starts a fresh one)"
+        )
     return 0

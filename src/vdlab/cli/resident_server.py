@@ -162,6 +162,7 @@ class Server:
             "started": self.started,
             "uptime_s": time.time() - self.started,
             "served": self.served,
+            "stale": source_stamp() != self.stamp,
             "warm_up_s": self.warm_up_seconds,
             "idle_timeout_s": self.idle_seconds,
         }
