@@ -14,10 +14,11 @@ exits with its status. The run also keeps the caller's umask, niceness, resource
 and ignored signals (:func:`process_settings`).
 
 The client runs the command itself, as before, when there is no daemon, when the daemon
-declines (vdlab's files changed since it started, or the caller's ``NUMBA_*``/``PYTHON*``
-environment, warning options or ``-O``/``-X`` modes differ from the daemon's), on platforms without ``fork``
-and descriptor passing (Windows), for ``vdlab gui`` and ``vdlab daemon``, and when
-``VDLAB_NO_DAEMON`` is set. The socket lives in a folder only its user can open
+declines (vdlab's files changed since it started; the caller's ``NUMBA_*``/``PYTHON*``
+environment, warning options or ``-O``/``-X`` modes differ from the daemon's; its
+resource limits are above the daemon's), on platforms without ``fork`` and descriptor
+passing (Windows), for ``vdlab gui`` and ``vdlab daemon``, and when ``VDLAB_NO_DAEMON``
+is set. The socket lives in a folder only its user can open
 (:func:`runtime_dir`); the daemon also checks the caller's user id.
 
 The wire format is frames of a 4-byte big-endian length and a JSON object.
