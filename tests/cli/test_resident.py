@@ -261,6 +261,37 @@ def test_the_run_keeps_the_callers_niceness_and_ignored_hang_up(daemon, tmp_path
     assert process_gone(child)
 
 
+def state_of(pid: int) -> str:
+    return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+
+
+def wait_for_state(pid: int, wanted: str, seconds: float = 10.0) -> bool:
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        if (state_of(pid) == "T") == (wanted == "T"):
+            return True
+        time.sleep(0.02)
+    return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_ctrl_z_suspends_the_run_and_fg_resumes_it(daemon, tmp_path):
+    # In a process group of its own whose parent (this test) is in the same session: the
+    # group is not orphaned, so the system lets SIGTSTP stop it as a shell's job.
+    client, child = start_long_batch(daemon, tmp_path, preexec_fn=os.setpgrp)
+    try:
+        client.send_signal(signal.SIGTSTP)
+        assert wait_for_state(client.pid, "T") and wait_for_state(child, "T")
+        client.send_signal(signal.SIGCONT)  # what the shell's fg or bg sends
+        assert wait_for_state(client.pid, "running") and wait_for_state(child, "running")
+    finally:
+        client.send_signal(signal.SIGCONT)
+        client.send_signal(signal.SIGINT)
+        client.wait(timeout=30)
+    assert client.returncode == -signal.SIGINT
+    assert process_gone(child)
+
+
 def process_gone_now(pid: int) -> bool:
     try:
         os.kill(pid, 0)

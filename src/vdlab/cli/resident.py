@@ -9,8 +9,8 @@ waits on a Unix socket. Each later ``vdlab`` command (this module, standard libr
 connects, passes its arguments, working folder, environment and its standard input,
 output and error (the file descriptors themselves, ``SCM_RIGHTS``), and the daemon forks
 a child that runs the command exactly as the command line would, writing straight to the
-caller's terminal, pipe or file. The client forwards Ctrl-C and ``kill`` to that child and
-exits with its status. The run also keeps the caller's umask, niceness, resource limits
+caller's terminal, pipe or file. The client forwards Ctrl-C, Ctrl-Z and ``kill`` to that
+child and exits with its status. The run also keeps the caller's umask, niceness, resource limits
 and ignored signals (:func:`process_settings`).
 
 The client runs the command itself, as before, when there is no daemon, when the daemon
@@ -321,6 +321,12 @@ def delegate(argv: list[str]) -> int | None:
         return _wait_for_status(connection, int(reply["pid"]))
 
 
+def _ignore_missing():
+    import contextlib
+
+    return contextlib.suppress(ProcessLookupError)
+
+
 def _wait_for_status(connection: socket.socket, child: int) -> int:
     """Forward signals to the daemon's ``child`` until it reports its exit status."""
 
@@ -328,16 +334,28 @@ def _wait_for_status(connection: socket.socket, child: int) -> int:
 
     def forward(signal_number, _frame):
         forwarded.add(signal_number)
-        try:
+        with _ignore_missing():
             os.kill(child, signal_number)
-        except ProcessLookupError:
-            pass
+
+    def suspend(signal_number, _frame):
+        # Ctrl-Z: stop the run, then this process as the terminal asked; on fg or bg
+        # (SIGCONT) this process goes on from here and lets the run go on too.
+        with _ignore_missing():
+            os.kill(child, signal.SIGSTOP)
+        signal.signal(signal_number, signal.SIG_DFL)
+        os.kill(os.getpid(), signal_number)
+        signal.signal(signal_number, suspend)
+        with _ignore_missing():
+            os.kill(child, signal.SIGCONT)
 
     previous = {}
     for name in FORWARDED_SIGNALS:
         number = getattr(signal, name, None)
         if number is not None and signal.getsignal(number) != signal.SIG_IGN:
             previous[number] = signal.signal(number, forward)
+    stop_number = getattr(signal, "SIGTSTP", None)
+    if stop_number is not None and signal.getsignal(stop_number) != signal.SIG_IGN:
+        previous[stop_number] = signal.signal(stop_number, suspend)
     try:
         connection.settimeout(None)
         while True:
