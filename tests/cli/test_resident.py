@@ -251,7 +251,7 @@ def test_the_run_keeps_the_callers_niceness_and_ignored_hang_up(daemon, tmp_path
 
     client, child = start_long_batch(daemon, tmp_path, preexec_fn=nice_and_nohup)
     try:
-        assert niceness_of(child) == niceness_of(os.getpid()) + 5
+        assert niceness_of(child) == min(19, niceness_of(os.getpid()) + 5)  # 19: the nicest
         client.send_signal(signal.SIGHUP)  # ignored by the caller: the run goes on
         time.sleep(1.0)
         assert client.poll() is None and not process_gone_now(child)
