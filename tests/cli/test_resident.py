@@ -532,6 +532,33 @@ def handled(server, message=None, raw: bytes | None = None, fds=None) -> dict | 
     return reply
 
 
+def test_a_caller_that_leaves_before_the_reply_does_not_stop_the_server(tmp_path):
+    import socket
+
+    server = resident_server.Server(tmp_path / "x.sock", idle_seconds=60.0)
+    client, daemon_side = socket.socketpair()
+    with daemon_side:
+        resident.send_frame(client, {"control": "status"})
+        client.close()
+        assert server.handle(daemon_side) is False  # no exception: the reply had no reader
+    assert server.running
+
+
+def test_only_commands_count_as_activity(tmp_path, monkeypatch):
+    import socket
+
+    server = resident_server.Server(tmp_path / "x.sock", idle_seconds=60.0)
+    monkeypatch.setattr(server, "fork_run", lambda *args: True)  # as if it ran
+    for request, fds, counted in (
+        ({"control": "status"}, None, False),
+        ({"argv": ["cornering"], "interpreter": resident.interpreter_settings()}, [0, 1, 2], True),
+    ):
+        client, daemon_side = socket.socketpair()
+        with client, daemon_side:
+            resident.send_frame(client, request, fds)
+            assert server.handle(daemon_side) is counted
+
+
 def test_the_server_answers_status_stop_and_bad_requests(tmp_path):
     server = resident_server.Server(tmp_path / "x.sock", idle_seconds=60.0)
     status = handled(server, {"control": "status"})

@@ -182,34 +182,41 @@ class Server:
                 continue
             except InterruptedError:  # pragma: no cover - PEP 475 retries
                 continue
-            last_request = time.monotonic()
             with connection:
-                self.handle(connection)
+                try:
+                    if self.handle(connection):
+                        last_request = time.monotonic()
+                except Exception:  # one bad request must not end the daemon for everyone
+                    import traceback
 
-    def handle(self, connection: socket.socket) -> None:
+                    log(f"request failed:\n{traceback.format_exc()}")
+
+    def handle(self, connection: socket.socket) -> bool:
+        """Answer one connection; True when it ran a command (what the idle time counts)."""
         uid = peer_uid(connection)
         if uid is not None and uid != os.getuid():
             log(f"refused a connection from uid {uid}")
-            return
+            return False
         connection.settimeout(REQUEST_TIMEOUT)
         try:
             request, fds = resident.receive_frame(connection, max_fds=3)
         except (OSError, ValueError) as error:
             log(f"unreadable request: {error}")
-            return
+            return False
         try:
             if request is None:
-                return
+                return False
             if "control" in request:
-                self.control(connection, request["control"])
-                return
+                with contextlib.suppress(OSError):  # a caller that left before the reply
+                    self.control(connection, request["control"])
+                return False
             reason = self.decline_reason(request, fds)
             if reason:
                 log(f"declined 'vdlab {' '.join(request.get('argv', []))}': {reason}")
                 with contextlib.suppress(OSError):
                     resident.send_frame(connection, {"decline": reason})
-                return
-            self.fork_run(connection, request, fds)
+                return False
+            return self.fork_run(connection, request, fds)
         finally:
             for fd in fds:
                 with contextlib.suppress(OSError):
@@ -242,8 +249,16 @@ class Server:
             )
         return None
 
-    def fork_run(self, connection: socket.socket, request: dict, fds: list[int]) -> None:
-        pid = os.fork()
+    def fork_run(self, connection: socket.socket, request: dict, fds: list[int]) -> bool:
+        """Run the request in a forked child; False (and a decline) when the system can
+        start no process now, so that the caller runs the command itself."""
+        try:
+            pid = os.fork()
+        except OSError as error:
+            log(f"cannot fork: {error}")
+            with contextlib.suppress(OSError):
+                resident.send_frame(connection, {"decline": f"the daemon cannot fork: {error}"})
+            return False
         if pid == 0:  # the child: never returns
             status = 1
             try:
@@ -252,6 +267,7 @@ class Server:
                 os._exit(status)
         self.served += 1
         log(f"process {pid}: vdlab {' '.join(request['argv'])}")
+        return True
 
 
 def _limit_value(value: int) -> float:
