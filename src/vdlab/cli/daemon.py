@@ -170,13 +170,24 @@ def _stop() -> int | None:
     except OSError:
         return None
     deadline = time.monotonic() + STOP_WAIT_SECONDS
-    while time.monotonic() < deadline:
-        try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            break
+    while time.monotonic() < deadline and _alive(pid):
         time.sleep(0.02)
     return pid
+
+
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` still runs (an exited child of this process, waiting to be
+    reaped, does not: it is reaped here)."""
+    try:
+        if os.waitpid(pid, os.WNOHANG)[0] == pid:
+            return False
+    except ChildProcessError:  # not this process's child: ask the system
+        pass
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
 
 
 def run_stop(arguments) -> int:
