@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -43,7 +44,9 @@ def environment(folder: Path, **extra) -> dict:
 
 def vdlab(args, env, **kwargs) -> subprocess.CompletedProcess:
     kwargs.setdefault("timeout", 300)
-    return subprocess.run(VDLAB + list(args), env=env, capture_output=True, **kwargs)
+    if "stdout" not in kwargs and "stderr" not in kwargs:
+        kwargs["capture_output"] = True
+    return subprocess.run(VDLAB + list(args), env=env, **kwargs)
 
 
 def alone(args, env, **kwargs) -> subprocess.CompletedProcess:
@@ -592,3 +595,113 @@ def test_a_forked_run_ends_with_the_status_python_would_give(monkeypatch, capsys
     monkeypatch.setattr(vdlab.cli.main, "main", main)
     assert resident_server._run_main(["cornering"]) == status
     assert printed in capsys.readouterr().err
+
+
+# ------------------------------------------------- the edges a code review found
+@pytest.mark.parametrize("name", ["SIGTERM", "SIGHUP", "SIGQUIT"])
+def test_a_run_ended_by_a_signal_ends_the_command_line_by_it(daemon, tmp_path, name):
+    number = getattr(signal, name)
+    client, child = start_long_batch(daemon, tmp_path)
+    client.send_signal(number)  # forwarded; the run dies by it, as a lone command would
+    client.wait(timeout=30)
+    assert client.returncode == -number
+    assert process_gone(child)
+
+
+def test_a_run_killed_outright_ends_the_command_line_the_same_way(daemon, tmp_path):
+    client, child = start_long_batch(daemon, tmp_path)
+    os.kill(child, signal.SIGKILL)  # what the out-of-memory killer does
+    client.wait(timeout=30)
+    assert client.returncode == -signal.SIGKILL
+    assert f"process {child} ended by signal {int(signal.SIGKILL)}" in log_lines(daemon)[-1]
+
+
+@pytest.mark.parametrize("closed", [0, 1])
+def test_a_caller_with_a_closed_stream_runs_alone(daemon, closed):
+    args = ["batch", "-"] if closed == 0 else ["cornering", "--json"]
+    before = served(daemon)
+    ours = vdlab(args, daemon, text=True, preexec_fn=lambda: os.close(closed))
+    assert served(daemon) == before
+    reference = alone(args, daemon, text=True, preexec_fn=lambda: os.close(closed))
+    assert ours.returncode == reference.returncode == (2 if closed == 0 else 0)
+    assert ours.stderr == reference.stderr and "Traceback" not in ours.stderr
+
+
+def test_standard_input_keeps_its_line_endings(daemon):
+    rows = "lab,speed\rcornering,20\rcornering,25\r"  # carriage returns only
+    ours = vdlab(["batch", "-", "--quiet"], daemon, input=rows, text=True)
+    reference = alone(["batch", "-", "--quiet"], daemon, input=rows, text=True)
+    assert ours.returncode == reference.returncode == 2
+    assert ours.stderr == reference.stderr
+
+
+@pytest.mark.parametrize("unbuffered", ["", "1"])
+def test_output_and_errors_interleave_as_alone(daemon, tmp_path, unbuffered):
+    (tmp_path / "rows.csv").write_text("lab,speed\ncornering,20\ncornering,25\n")
+    env = {**daemon, "PYTHONUNBUFFERED": unbuffered}
+    runs = [
+        run(
+            ["batch", "rows.csv"],
+            env,
+            cwd=tmp_path,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            capture_output=False,
+        )  # fmt: skip
+        for run in (vdlab, alone)
+    ]
+    # The summary line ends with its own duration; everything else is equal, in order.
+    untimed = [re.sub(rb"in [0-9.]+ s ->", b"in T s ->", run.stdout) for run in runs]
+    assert untimed[0] == untimed[1]
+    assert untimed[0].count(b"\n") == 4  # the table's three lines and the summary
+
+
+def test_a_reader_that_leaves_early_is_no_error(daemon):
+    results = []
+    for run in (vdlab, alone):
+        reader_gone = subprocess.Popen(["true"], stdin=subprocess.PIPE)
+        reader_gone.wait()
+        result = run(["cornering", "--json"], daemon, stdout=reader_gone.stdin,
+                     stderr=subprocess.PIPE)  # fmt: skip
+        reader_gone.stdin.close()
+        results.append((result.returncode, result.stderr))
+    assert results[0] == results[1] == (0, b"")
+
+
+def test_a_tight_memory_limit_runs_alone(daemon):
+    import resource
+
+    limit = 1_200 * 2**20  # room for a fresh command, less than the daemon's size + 1 GiB
+    before = served(daemon)
+    ours = vdlab(["cornering", "--json"], daemon,
+                 preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_AS, (limit, limit)))  # fmt: skip
+    assert served(daemon) == before and ours.returncode == 0
+    assert ours.stdout == alone(["cornering", "--json"], daemon).stdout
+
+
+def test_a_runtime_folder_too_long_for_a_socket_is_refused(tmp_path):
+    folder = tmp_path / ("x" * 100)
+    folder.mkdir(mode=0o700)
+    result = alone(["daemon", "start"], environment(folder), text=True)
+    assert result.returncode == 2 and result.stderr.count("\n") == 1
+    assert "is too long for a socket path" in result.stderr and "at most 107" in result.stderr
+
+
+def test_an_unreadable_frame_closes_the_descriptors_it_brought():
+    import socket
+    import struct
+
+    def open_fds() -> int:
+        return len(os.listdir("/proc/self/fd"))
+
+    read_end, write_end = os.pipe()
+    left, right = socket.socketpair()
+    with left, right:
+        before = open_fds()
+        socket.send_fds(left, [struct.pack(">I", 5)], [read_end])
+        left.sendall(b"nope!")  # a body that is not JSON
+        with pytest.raises(ValueError):
+            resident.receive_frame(right, max_fds=3)
+        assert open_fds() == before  # the passed descriptor was closed, not leaked
+    os.close(read_end)
+    os.close(write_end)

@@ -106,6 +106,15 @@ def run_start(arguments) -> int:
             idle,
         )
     folder = _prepare_folder()
+    path = resident.socket_path(folder)
+    if len(os.fsencode(path)) > resident.LONGEST_SOCKET_PATH:
+        raise ParameterError(
+            f"{resident.RUNTIME_VARIABLE} = {str(folder)!r} is too long for a socket path "
+            f"({len(os.fsencode(path))} bytes with the socket's name; at most "
+            f"{resident.LONGEST_SOCKET_PATH}): choose a shorter folder",
+            resident.RUNTIME_VARIABLE,
+            str(folder),
+        )
     with _start_lock(folder):  # two starts at once: the second finds the first's daemon
         existing = _running()
         if existing:

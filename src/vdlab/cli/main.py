@@ -119,8 +119,19 @@ def _one_line_warnings(prefix: str):
         yield
 
 
+def _closed_streams_to_null() -> None:
+    """A standard stream the caller closed (``<&-``, ``>&-``) is None in Python: read it as
+    empty and write it to the null device, rather than fail with a traceback."""
+    import os
+
+    for name, mode in (("stdin", "r"), ("stdout", "w"), ("stderr", "w")):
+        if getattr(sys, name) is None:
+            setattr(sys, name, open(os.devnull, mode))
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
+    _closed_streams_to_null()
     if resident.may_delegate(argv):
         status = resident.delegate(argv)
         if status is not None:
@@ -138,13 +149,30 @@ def main(argv: list[str] | None = None) -> int:
         announce_first_compile()
     try:
         with _one_line_warnings(f"vdlab {arguments.command}"):
-            return int(handler(arguments) or 0)
+            status = int(handler(arguments) or 0)
+        sys.stdout.flush()  # a reader that left (| head) shows here, not at Python's exit
+        return status
     except VdlabInputError as error:
         flags = _flags_of(parser, arguments)
         _common.print_error(f"vdlab {arguments.command}", _common.cli_error(error, flags))
         return 2
     except BrokenPipeError:
+        _discard_standard_output()
         return 0
+
+
+def _discard_standard_output() -> None:
+    """After the reader of standard output left: send what is still buffered to the null
+    device, so that Python's own flush at exit raises nothing (Python's documented recipe
+    for SIGPIPE). A stream without a descriptor (a test's capture) is left alone."""
+    import os
+
+    try:
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, sys.stdout.fileno())
+        os.close(null)
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

@@ -58,6 +58,9 @@ IN_DAEMON = False
 """True in the daemon and its children (:mod:`vdlab.cli.resident_server`), which never
 delegate."""
 
+LONGEST_SOCKET_PATH = 107
+"""The longest Unix socket path the system takes [bytes] (Linux's 108 with its NUL)."""
+
 _HEADER = struct.Struct(">I")
 
 
@@ -203,17 +206,29 @@ def _receive_exactly(
 
 def receive_frame(connection: socket.socket, max_fds: int = 0) -> tuple[dict | None, list[int]]:
     """One frame and the file descriptors that came with it; ``(None, [])`` at the end of
-    the stream (descriptors of a frame cut short are closed)."""
+    the stream. The descriptors of a frame cut short, late or unreadable are closed."""
     header, fds = _receive_exactly(connection, _HEADER.size, max_fds)
-    body = None
-    if header is not None:
-        (length,) = _HEADER.unpack(header)
-        body, _ = _receive_exactly(connection, length)
-    if body is None:
-        for fd in fds:
-            os.close(fd)
+    try:
+        body = None
+        if header is not None:
+            (length,) = _HEADER.unpack(header)
+            body, _ = _receive_exactly(connection, length)
+        message = None if body is None else json.loads(body)
+    except BaseException:
+        _close_all(fds)
+        raise
+    if message is None:
+        _close_all(fds)
         return None, []
-    return json.loads(body), fds
+    return message, fds
+
+
+def _close_all(fds: list[int]) -> None:
+    for fd in fds:
+        try:
+            os.close(fd)
+        except OSError:
+            pass
 
 
 def connect(path: Path | None = None, timeout: float | None = REPLY_TIMEOUT) -> socket.socket:
@@ -242,28 +257,32 @@ def control(action: str, path: Path | None = None, timeout: float = REPLY_TIMEOU
     return reply
 
 
-def _standard_fds() -> tuple[list[int], list[int]]:
-    """Descriptors 0, 1, 2 to pass (``/dev/null`` in place of a closed one), and the ones
-    opened here to close afterwards."""
-    fds, opened = [], []
-    for fd in (0, 1, 2):
+def _standard_fds_open() -> bool:
+    """Whether descriptors 0, 1 and 2 were all open when this process started (Python
+    then made its standard streams of them) and still are. A caller that closed one
+    (``<&-``, ``>&-``) runs the command itself: whatever file took that number since
+    (the connection, say) is not the caller's stream."""
+    for fd, stream in ((0, sys.__stdin__), (1, sys.__stdout__), (2, sys.__stderr__)):
         try:
+            if stream is None or stream.fileno() != fd:
+                return False
             os.fstat(fd)
-            fds.append(fd)
-        except OSError:
-            null = os.open(os.devnull, os.O_RDWR)
-            fds.append(null)
-            opened.append(null)
-    return fds, opened
+        except (OSError, ValueError):
+            return False
+    return True
 
 
 def _stream_settings() -> dict:
+    """How Python made this process's standard streams (encoding, errors, buffering), so
+    that the run's are made alike."""
     settings = {}
     for name in ("stdin", "stdout", "stderr"):
         stream = getattr(sys, name)
         settings[name] = {
             "encoding": getattr(stream, "encoding", None) or "utf-8",
             "errors": getattr(stream, "errors", None) or "strict",
+            "line_buffering": bool(getattr(stream, "line_buffering", False)),
+            "write_through": bool(getattr(stream, "write_through", False)),
         }
     return settings
 
@@ -292,33 +311,48 @@ def delegate(argv: list[str]) -> int | None:
     """Run ``argv`` in the daemon and return its exit status; None when no daemon takes it
     (the caller then runs the command itself)."""
     path = socket_path()
-    if not path.exists():
+    if not path.exists() or not _standard_fds_open():
+        return None
+    try:
+        folder = os.getcwd()
+    except OSError:  # the working folder was removed: let the command say so itself
         return None
     try:
         connection = connect(path)
     except OSError:
         return None
     with connection:
-        fds, opened = _standard_fds()
         request = {
             "argv": argv,
-            "cwd": os.getcwd(),
+            "cwd": folder,
             "environment": dict(os.environ),
             "interpreter": interpreter_settings(),
             "streams": _stream_settings(),
             "process": process_settings(),
         }
         try:
-            send_frame(connection, request, fds)
+            send_frame(connection, request, [0, 1, 2])
             reply, _ = receive_frame(connection)
         except OSError:
             return None
-        finally:
-            for fd in opened:
-                os.close(fd)
         if reply is None or "pid" not in reply:
             return None  # declined (stale or another interpreter setting) or gone
         return _wait_for_status(connection, int(reply["pid"]))
+
+
+def _die_as(signal_number: int) -> int:
+    """End this process by ``signal_number``, as the run ended (a shell, ``timeout`` or a
+    script sees the same death); 128 + the number if the signal does not end it."""
+    for step in (
+        lambda: signal.signal(signal_number, signal.SIG_DFL),  # not allowed for SIGKILL
+        sys.stdout.flush,
+        lambda: os.kill(os.getpid(), signal_number),
+    ):
+        try:
+            step()
+        except (OSError, ValueError):
+            pass
+    return 128 + signal_number
 
 
 def _ignore_missing():
@@ -367,6 +401,8 @@ def _wait_for_status(connection: socket.socket, child: int) -> int:
     finally:
         for number, handler in previous.items():
             signal.signal(number, handler)
+    if reply is not None and "signal" in reply:
+        return _die_as(int(reply["signal"]))
     if reply is None or "status" not in reply:
         print(
             f"vdlab: the run in the daemon (process {child}) ended without an exit status; "

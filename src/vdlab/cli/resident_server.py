@@ -117,6 +117,10 @@ class Server:
         self.interpreter = resident.interpreter_settings()
         self.listener: socket.socket | None = None
         self.running = True
+        self.live: dict[int, int] = {}
+        """A descriptor of each running child's connection, kept to report a death by
+        signal."""
+        self.wake_fds: tuple[int, int] = ()
 
     def bind(self) -> bool:
         """Listen on :attr:`path`: bound under a temporary name and renamed, so a client
@@ -129,7 +133,8 @@ class Server:
         if other:
             log(f"process {other.get('pid')} already serves {self.path}: stopping")
             return False
-        temporary = self.path.with_name(f"{self.path.name}.{os.getpid()}")
+        # No longer than the final name: a socket path has at most 107 bytes.
+        temporary = self.path.with_name(f".{os.getpid() % 10**8}.tmp")
         with contextlib.suppress(FileNotFoundError):
             temporary.unlink()
         listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
@@ -168,19 +173,32 @@ class Server:
         }
 
     def serve(self) -> None:
-        """Accept requests until stopped, idle or stale."""
+        """Accept requests until stopped, idle or stale; reap children as they end."""
+        import select
+
+        wake_read, wake_write = os.pipe()
+        for fd in (wake_read, wake_write):
+            os.set_blocking(fd, False)
+        self.wake_fds = (wake_read, wake_write)
+        signal.set_wakeup_fd(wake_write)  # SIGCHLD wakes the select below
+        signal.signal(signal.SIGCHLD, lambda _number, _frame: None)
         last_request = time.monotonic()
         while self.running:
             remaining = self.idle_seconds - (time.monotonic() - last_request)
-            if remaining <= 0:
+            if remaining <= 0 and not self.live:
                 log(f"no request for {self.idle_seconds / 60:g} min: stopping")
                 return
-            self.listener.settimeout(remaining)
+            ready, _, _ = select.select([self.listener, wake_read], [], [], max(remaining, 1.0))
+            if wake_read in ready:
+                with contextlib.suppress(BlockingIOError):
+                    while os.read(wake_read, 4096):
+                        pass
+            self.reap()
+            if self.listener not in ready:
+                continue
             try:
                 connection, _ = self.listener.accept()
-            except TimeoutError:
-                continue
-            except InterruptedError:  # pragma: no cover - PEP 475 retries
+            except (BlockingIOError, InterruptedError):  # pragma: no cover
                 continue
             with connection:
                 try:
@@ -190,6 +208,28 @@ class Server:
                     import traceback
 
                     log(f"request failed:\n{traceback.format_exc()}")
+
+    def reap(self) -> None:
+        """Collect the children that ended. One killed by a signal (SIGTERM, a crash, the
+        out-of-memory killer) could not report its status: tell its client the signal, so
+        that the command line ends by it too."""
+        while True:
+            try:
+                pid, wait_status = os.waitpid(-1, os.WNOHANG)
+            except ChildProcessError:
+                return
+            if pid == 0:
+                return
+            fd = self.live.pop(pid, None)
+            if fd is None:
+                continue
+            with socket.socket(fileno=fd) as connection:
+                if os.WIFSIGNALED(wait_status):
+                    number = os.WTERMSIG(wait_status)
+                    log(f"process {pid} ended by signal {number}")
+                    with contextlib.suppress(OSError):
+                        connection.setblocking(True)  # the child is gone: no one shares it
+                        resident.send_frame(connection, {"signal": number})
 
     def handle(self, connection: socket.socket) -> bool:
         """Answer one connection; True when it ran a command (what the idle time counts)."""
@@ -241,7 +281,7 @@ class Server:
             return "vdlab's source files changed since the daemon started (it stops now)"
         above = limits_above_the_daemons(request.get("process", {}).get("limits", {}))
         if above:
-            return f"the caller allows more than the daemon may give ({', '.join(above)})"
+            return f"the daemon cannot give a run the caller's limits ({', '.join(above)})"
         if request.get("interpreter") != self.interpreter:
             return (
                 "the caller's NUMBA_*/PYTHON* variables, -W options or -O/-X modes differ "
@@ -262,11 +302,14 @@ class Server:
         if pid == 0:  # the child: never returns
             status = 1
             try:
-                status = run_child(self.listener, connection, request, fds)
+                status = run_child(self, connection, request, fds)
             finally:
                 os._exit(status)
-        self.served += 1
-        log(f"process {pid}: vdlab {' '.join(request['argv'])}")
+        # A raw duplicate: socket.dup() would set the timeout again, and with it the
+        # non-blocking flag that parent and child share on this connection.
+        self.live[pid] = os.dup(connection.fileno())
+        log(f"process {pid}: vdlab {' '.join(request['argv'])}")  # before the count: a
+        self.served += 1  # status that shows the run finds its line in the log
         return True
 
 
@@ -276,12 +319,34 @@ def _limit_value(value: int) -> float:
     return math.inf if value == resource.RLIM_INFINITY else value
 
 
+MEMORY_HEADROOM = 1 << 30
+"""Room a run must have above the daemon's own size [bytes] under a caller's memory limit
+(``ulimit -v``, ``-d``): a fork starts as large as the warm daemon, a fresh process far
+smaller, so a tighter limit is met by running the command alone."""
+
+MEMORY_LIMITS = {"RLIMIT_AS": "VmSize", "RLIMIT_DATA": "VmData"}
+"""Each memory limit and the line of ``/proc/self/status`` it bounds."""
+
+
+def _own_memory() -> dict[str, int]:
+    """``{"VmSize": bytes, "VmData": bytes}`` of this process (empty off Linux)."""
+    sizes = {}
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/self/status").read_text().splitlines():
+            name, _, value = line.partition(":")
+            if name in MEMORY_LIMITS.values():
+                sizes[name] = int(value.split()[0]) * 1024
+    return sizes
+
+
 def limits_above_the_daemons(limits: dict) -> list[str]:
-    """The caller's resource limits that exceed the daemon's hard limits (a forked child
-    can lower its limits but not raise them)."""
+    """The caller's resource limits that this daemon cannot give a run: above its own hard
+    limits (a forked child can lower its limits, not raise them), or memory limits with
+    less than :data:`MEMORY_HEADROOM` above its size."""
     import resource
 
     above = []
+    sizes = _own_memory()
     for name, (soft, hard) in limits.items():
         number = getattr(resource, name, None)
         if number is None:
@@ -289,6 +354,9 @@ def limits_above_the_daemons(limits: dict) -> list[str]:
         ceiling = _limit_value(resource.getrlimit(number)[1])
         if max(_limit_value(soft), _limit_value(hard)) > ceiling:
             above.append(name)
+        elif name in MEMORY_LIMITS and MEMORY_LIMITS[name] in sizes:
+            if _limit_value(soft) < sizes[MEMORY_LIMITS[name]] + MEMORY_HEADROOM:
+                above.append(name)
     return above
 
 
@@ -313,24 +381,39 @@ def take_process_settings(settings: dict) -> None:
 
 
 def _text_stream(fd: int, mode: str, settings: dict):
+    """A standard stream on ``fd`` made as Python makes it for the caller: its encoding and
+    errors, ``newline="\\n"`` (POSIX), line buffering and, under ``-u`` or
+    ``PYTHONUNBUFFERED``, unbuffered writes."""
     raw = io.FileIO(fd, mode, closefd=False)
-    interactive = os.isatty(fd)
-    if mode == "r":
-        buffered = io.BufferedReader(raw)
+    write_through = bool(settings.get("write_through")) and mode == "w"
+    if write_through:
+        layer = raw
+    elif mode == "r":
+        layer = io.BufferedReader(raw)
     else:
-        buffered = io.BufferedWriter(raw)
+        layer = io.BufferedWriter(raw)
+    line_buffering = settings.get("line_buffering")
+    if line_buffering is None:
+        line_buffering = os.isatty(fd) or fd == 2
     return io.TextIOWrapper(
-        buffered,
+        layer,
         encoding=settings.get("encoding") or "utf-8",
         errors=settings.get("errors") or "strict",
-        line_buffering=interactive or fd == 2,
+        newline="\n",
+        line_buffering=bool(line_buffering),
+        write_through=write_through,
     )
 
 
-def run_child(listener, connection: socket.socket, request: dict, fds: list[int]) -> int:
+def run_child(server: Server, connection: socket.socket, request: dict, fds: list[int]) -> int:
     """In the forked child: take the caller's streams, folder and environment, report the
     pid, run the command, report its exit status; returns that status."""
-    listener.close()
+    signal.set_wakeup_fd(-1)
+    server.listener.close()
+    for fd in server.wake_fds:
+        os.close(fd)
+    for other in server.live.values():  # the connections of the daemon's other runs
+        os.close(other)
     for number in (signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, signal.SIGCHLD):
         signal.signal(number, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.default_int_handler)
@@ -369,11 +452,16 @@ def _end_with_the_client(connection: socket.socket) -> None:
     import threading
 
     def watch():
-        try:
-            while connection.recv(1):
-                pass
-        except OSError:
-            pass
+        import select
+
+        while True:
+            try:
+                if not connection.recv(1):
+                    break
+            except (BlockingIOError, InterruptedError):  # not blocking after all: wait
+                select.select([connection], [], [])
+            except OSError:
+                break
         os.kill(os.getpid(), signal.SIGTERM)
 
     threading.Thread(target=watch, name="vdlab-client-watch", daemon=True).start()
@@ -395,6 +483,9 @@ def _run_main(argv: list[str]) -> int:
         print(code, file=sys.stderr)
         return 1
     except KeyboardInterrupt:
+        import traceback
+
+        traceback.print_exc()  # what Python prints when Ctrl-C ends a command
         return 130
     except BaseException:
         import traceback
@@ -431,7 +522,7 @@ def main(argv: list[str] | None = None) -> int:
     if not arguments.no_warm_up:
         server.warm_up_seconds = warm_up()
         log(f"warmed the models in {server.warm_up_seconds:.1f} s")
-    signal.signal(signal.SIGCHLD, signal.SIG_IGN)  # children are reaped by the system
+    os.chdir("/")  # the daemon holds no user's folder; each run goes to its caller's
     gc.collect()
     gc.freeze()  # the warm heap stays shared with the children (copy-on-write)
     if not server.bind():
