@@ -429,7 +429,7 @@ def run_child(server: Server, connection: socket.socket, request: dict, fds: lis
         resident.send_frame(connection, {"pid": os.getpid()})
     except OSError:
         return 1  # the client gave up waiting and runs the command itself
-    _end_with_the_client(connection)
+    finished = _end_with_the_client(connection)
     take_process_settings(request.get("process", {}))
     os.chdir(request["cwd"])
     os.environ.clear()
@@ -440,16 +440,20 @@ def run_child(server: Server, connection: socket.socket, request: dict, fds: lis
     for stream in (sys.stdout, sys.stderr):
         with contextlib.suppress(OSError, ValueError):
             stream.flush()
+    finished.set()  # from here the client may leave: that is no longer an abandoned run
     with contextlib.suppress(OSError):
         resident.send_frame(connection, {"status": status})
     return status
 
 
-def _end_with_the_client(connection: socket.socket) -> None:
+def _end_with_the_client(connection: socket.socket):
     """Stop this run if the client goes away unannounced (``kill -9``, a closed terminal):
     a thread waits on the connection, where the client never writes; the end of the stream
-    means it is gone, and a SIGTERM ends the run as it would have ended the client."""
+    means it is gone, and a SIGTERM ends the run as it would have ended the client.
+    Returns the event to set once the run is done (the client leaving is then normal)."""
     import threading
+
+    finished = threading.Event()
 
     def watch():
         import select
@@ -462,9 +466,11 @@ def _end_with_the_client(connection: socket.socket) -> None:
                 select.select([connection], [], [])
             except OSError:
                 break
-        os.kill(os.getpid(), signal.SIGTERM)
+        if not finished.is_set():
+            os.kill(os.getpid(), signal.SIGTERM)
 
     threading.Thread(target=watch, name="vdlab-client-watch", daemon=True).start()
+    return finished
 
 
 def _run_main(argv: list[str]) -> int:
