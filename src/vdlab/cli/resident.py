@@ -333,7 +333,7 @@ def delegate(argv: list[str]) -> int | None:
         try:
             send_frame(connection, request, [0, 1, 2])
             reply, _ = receive_frame(connection)
-        except OSError:
+        except (OSError, ValueError):  # no answer, or not one of a daemon's
             return None
         if reply is None or "pid" not in reply:
             return None  # declined (stale or another interpreter setting) or gone
