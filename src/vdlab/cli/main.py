@@ -5,8 +5,9 @@ registers the sub-command and sets ``handler`` (a function of the parsed argumen
 returning an exit status) as its default. Only the module of the command being run is
 imported, so ``vdlab --help`` and each command start without loading the other labs.
 With ``vdlab daemon start``, commands run in a warm resident process instead
-(:mod:`vdlab.cli.resident`). Bad input is reported as one line on stderr with exit status 2 and no traceback; with
-``--json`` that line is a JSON object ``{"error": {"parameter", "value", "message"}}``.
+(:mod:`vdlab.cli.resident`). Bad input is reported as one line on stderr with exit
+status 2 and no traceback; with ``--json`` that line is a JSON object
+``{"error": {"parameter", "value", "message"}}``.
 """
 
 from __future__ import annotations
