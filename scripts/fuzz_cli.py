@@ -22,8 +22,8 @@ Usage::
 labs already (a fresh ``python -m vdlab`` costs several seconds of imports per case);
 ``--mode exec`` starts a fresh interpreter per case; ``--mode daemon`` too, with a
 ``vdlab daemon`` running (started in a folder of the script's own and stopped at the end),
-so each case runs in a fork of the daemon as a user's command would. Each failure is written with the
-command line that reproduces it (``uv run vdlab ...``, run from the fixture folder).
+so each case runs in a fork of the daemon as a user's command would. Each failure is
+written with the command line that reproduces it (``uv run vdlab ...``, run from the fixture folder).
 """
 
 from __future__ import annotations

@@ -673,8 +673,10 @@ def test_a_tight_memory_limit_runs_alone(daemon):
 
     limit = 1_200 * 2**20  # room for a fresh command, less than the daemon's size + 1 GiB
     before = served(daemon)
-    ours = vdlab(["cornering", "--json"], daemon,
-                 preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_AS, (limit, limit)))  # fmt: skip
+    def tight():
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+    ours = vdlab(["cornering", "--json"], daemon, preexec_fn=tight)
     assert served(daemon) == before and ours.returncode == 0
     assert ours.stdout == alone(["cornering", "--json"], daemon).stdout
 
