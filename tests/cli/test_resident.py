@@ -673,6 +673,7 @@ def test_a_tight_memory_limit_runs_alone(daemon):
 
     limit = 1_200 * 2**20  # room for a fresh command, less than the daemon's size + 1 GiB
     before = served(daemon)
+
     def tight():
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
