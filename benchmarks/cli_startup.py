@@ -30,6 +30,7 @@ import argparse
 import contextlib
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -68,15 +69,20 @@ def wall_time(command: list[str], env: dict) -> float:
     return time.perf_counter() - start
 
 
+def daemon_status(vdlab: list[str], env: dict) -> dict:
+    """``vdlab daemon status --json``, read."""
+    reply = subprocess.run(
+        vdlab + ["daemon", "status", "--json"], env=env, check=True, capture_output=True
+    )
+    return json.loads(reply.stdout)
+
+
 @contextlib.contextmanager
 def running_daemon(vdlab: list[str], env: dict):
     """A ``vdlab daemon`` for the benchmark's commands, stopped afterwards."""
     subprocess.run(vdlab + ["daemon", "start"], env=env, check=True, stdout=subprocess.DEVNULL)
-    status = subprocess.run(
-        vdlab + ["daemon", "status", "--json"], env=env, check=True, capture_output=True
-    )
     try:
-        yield json.loads(status.stdout)
+        yield daemon_status(vdlab, env)
     finally:
         subprocess.run(vdlab + ["daemon", "stop"], env=env, stdout=subprocess.DEVNULL)
 
@@ -97,11 +103,8 @@ def main_benchmark(repeats: int) -> bool:
         for _ in range(repeats):
             for label, (command, env) in runs.items():
                 times[label].append(wall_time(command, env))
-        served = json.loads(
-            subprocess.run(
-                vdlab + ["daemon", "status", "--json"], env=base, check=True, capture_output=True
-            ).stdout
-        )["served"]
+        served = daemon_status(vdlab, base)["served"]
+    shutil.rmtree(folder, ignore_errors=True)  # the daemon's socket and log
     reference = times[REFERENCE[0]]
     print(f"start-up, warm caches, median of {repeats} interleaved rounds [s]")
     print(f"   {'command':<34}{'median':>8}{'excess':>9}{'[range]':>16}{'target':>9}")

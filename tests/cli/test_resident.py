@@ -155,7 +155,7 @@ def test_standard_input_reaches_the_command(daemon):
     assert served(daemon) == before + 1
     reference = alone(["batch", "-", "--output", "-", "--quiet"], daemon, input=rows, text=True)
     assert ours.returncode == reference.returncode
-    assert ours.stdout.splitlines()[0] == reference.stdout.splitlines()[0]
+    assert ours.stdout == reference.stdout
     assert len(ours.stdout.splitlines()) == 4  # header and three rows, the bad one named
     assert "speed" in ours.stdout.splitlines()[3]
 

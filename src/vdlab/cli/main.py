@@ -133,12 +133,12 @@ def _closed_streams_to_null() -> None:
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     _closed_streams_to_null()
-    if resident.may_delegate(argv):
+    command = _command_in(argv)
+    if resident.may_delegate(command):
         status = resident.delegate(argv)
         if status is not None:
             return status
     _common.JSON_ERRORS = "--json" in argv
-    command = _command_in(argv)
     parser = build_parser(command, lazy=True)
     arguments = parser.parse_args(argv)
     if arguments.command is None:

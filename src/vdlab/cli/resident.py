@@ -26,6 +26,7 @@ The wire format is frames of a 4-byte big-endian length and a JSON object.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -287,17 +288,10 @@ def _stream_settings() -> dict:
     return settings
 
 
-def _command_of(argv: list[str]) -> str | None:
-    for word in argv:
-        if not word.startswith("-"):
-            return word
-    return None
-
-
-def may_delegate(argv: list[str]) -> bool:
-    """Whether to offer ``argv`` to a daemon: a command is named, it is not one of
-    :data:`NOT_DELEGATED`, the platform can, and ``VDLAB_NO_DAEMON`` is not set."""
-    command = _command_of(argv)
+def may_delegate(command: str | None) -> bool:
+    """Whether to offer a command line naming ``command`` (None: no known command) to a
+    daemon: it is not one of :data:`NOT_DELEGATED`, the platform can, and
+    ``VDLAB_NO_DAEMON`` is not set."""
     return (
         command is not None
         and command not in NOT_DELEGATED
@@ -355,12 +349,6 @@ def _die_as(signal_number: int) -> int:
     return 128 + signal_number
 
 
-def _ignore_missing():
-    import contextlib
-
-    return contextlib.suppress(ProcessLookupError)
-
-
 def _wait_for_status(connection: socket.socket, child: int) -> int:
     """Forward signals to the daemon's ``child`` until it reports its exit status."""
 
@@ -368,18 +356,18 @@ def _wait_for_status(connection: socket.socket, child: int) -> int:
 
     def forward(signal_number, _frame):
         forwarded.add(signal_number)
-        with _ignore_missing():
+        with contextlib.suppress(ProcessLookupError):
             os.kill(child, signal_number)
 
     def suspend(signal_number, _frame):
         # Ctrl-Z: stop the run, then this process as the terminal asked; on fg or bg
         # (SIGCONT) this process goes on from here and lets the run go on too.
-        with _ignore_missing():
+        with contextlib.suppress(ProcessLookupError):
             os.kill(child, signal.SIGSTOP)
         signal.signal(signal_number, signal.SIG_DFL)
         os.kill(os.getpid(), signal_number)
         signal.signal(signal_number, suspend)
-        with _ignore_missing():
+        with contextlib.suppress(ProcessLookupError):
             os.kill(child, signal.SIGCONT)
 
     previous = {}
@@ -392,12 +380,7 @@ def _wait_for_status(connection: socket.socket, child: int) -> int:
         previous[stop_number] = signal.signal(stop_number, suspend)
     try:
         connection.settimeout(None)
-        while True:
-            try:
-                reply, _ = receive_frame(connection)
-                break
-            except InterruptedError:  # pragma: no cover - PEP 475 retries for us
-                continue
+        reply, _ = receive_frame(connection)
     finally:
         for number, handler in previous.items():
             signal.signal(number, handler)
@@ -414,6 +397,5 @@ def _wait_for_status(connection: socket.socket, child: int) -> int:
     if status == 130 and signal.SIGINT in forwarded:
         # As Python itself ends on Ctrl-C: killed by SIGINT, so a calling shell or script
         # sees an interrupted command (and stops its loop), not merely a failed one.
-        signal.signal(signal.SIGINT, signal.SIG_DFL)
-        os.kill(os.getpid(), signal.SIGINT)
+        return _die_as(signal.SIGINT)
     return status

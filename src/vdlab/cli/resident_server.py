@@ -8,7 +8,7 @@ streams, folder and environment, runs :func:`vdlab.cli.main.main` and reports it
 status. The daemon itself stays single-threaded, so every fork is safe.
 
 It stops on ``vdlab daemon stop`` or SIGTERM, after :data:`DEFAULT_IDLE_MINUTES` without a
-request, and at the first request after any of vdlab's source files changed (that
+command, and at the first request after any of vdlab's source files changed (that
 request is declined and the client runs it itself, on the new code).
 """
 
@@ -30,7 +30,7 @@ from pathlib import Path
 from vdlab.cli import resident
 
 DEFAULT_IDLE_MINUTES = 60.0
-"""Minutes without a request after which the daemon exits (its memory, about 180 MB,
+"""Minutes without a command after which the daemon exits (its memory, about 180 MB,
 goes back to the system)."""
 
 WARM_UP = (
@@ -77,21 +77,15 @@ def source_stamp(package: Path | None = None) -> tuple[int, int, int]:
 
 
 def warm_up() -> float:
-    """Run :data:`WARM_UP` with output discarded; returns the time taken [s]."""
-    from vdlab.cli.main import main
-
+    """Run :data:`WARM_UP` with output discarded; returns the time taken [s]. A warm-up
+    that fails is logged and does not stop the daemon."""
     start = time.perf_counter()
     for argv in WARM_UP:
         sink = io.StringIO()
-        try:
-            with contextlib.redirect_stdout(sink), contextlib.redirect_stderr(sink):
-                status = main(list(argv))
-        except SystemExit as stop:
-            status = stop.code
-        except Exception as error:  # a warm-up that fails must not stop the daemon
-            status = f"{type(error).__name__}: {error}"
-        if status not in (0, None):
-            log(f"warm-up 'vdlab {' '.join(argv)}' gave {status!r}: {sink.getvalue()[-300:]}")
+        with contextlib.redirect_stdout(sink), contextlib.redirect_stderr(sink):
+            status = _run_main(list(argv))
+        if status != 0:
+            log(f"warm-up 'vdlab {' '.join(argv)}' gave {status}: {sink.getvalue()[-300:]}")
     return time.perf_counter() - start
 
 
